@@ -34,9 +34,12 @@ pub struct Workspace {
     pub(crate) sin_cos: Vec<(f64, f64)>,
     /// Joint motion subspace of each coordinate at the world origin.
     pub(crate) subspace: Vec<Motion>,
-    /// Spatial inertia of each frame's body at the world origin.
+    /// Spatial inertia at the world origin of each coordinate's segment: the bodies of the
+    /// frames that coordinate `k` moves and no later coordinate does (its own frame and the
+    /// fixed frames after it). They share one velocity and acceleration, so the dynamics
+    /// algorithms treat each segment as one body.
     pub(crate) inertia: Vec<SpatialInertia>,
-    /// Wrench (inertial minus gravity) of each frame's body, from the Newton–Euler pass.
+    /// Wrench (inertial minus gravity) of each segment, from the Newton–Euler pass.
     pub(crate) wrench: Vec<Wrench>,
     /// Inertia matrix, column-major `dof × dof`.
     pub(crate) mass: Vec<f64>,
@@ -63,8 +66,8 @@ impl Workspace {
             axis_world: vec![Vec3::zeros(); nf],
             sin_cos: vec![(0.0, 1.0); n],
             subspace: vec![Motion::zero(); n],
-            inertia: vec![SpatialInertia::default(); nf],
-            wrench: vec![Wrench::zero(); nf],
+            inertia: vec![SpatialInertia::default(); n],
+            wrench: vec![Wrench::zero(); n],
             mass: vec![0.0; n * n],
             bias: vec![0.0; n],
             factor: vec![0.0; n * n],

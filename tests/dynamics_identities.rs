@@ -201,3 +201,69 @@ fn mass_matrix_equals_energy_assembly() {
         assert!((t - tq).abs() <= 1e-12 * t, "T {t} vs ½q̇ᵀAq̇ {tq}");
     }
 }
+
+/// A chain that implements only the required methods of `MultibodyChain`, so the dynamics run
+/// on the provided `segment_body` (bodies combined on every call) instead of the segments
+/// `SerialChain` stores.
+struct Uncached(SerialChain);
+
+impl MultibodyChain for Uncached {
+    fn n_frames(&self) -> usize {
+        self.0.n_frames()
+    }
+    fn frame_name(&self, i: usize) -> &str {
+        self.0.frame_name(i)
+    }
+    fn joint(&self, i: usize) -> &excavator_dynamics::chain::Joint {
+        self.0.joint(i)
+    }
+    fn parent_t_joint(&self, i: usize) -> &excavator_dynamics::spatial::Transform {
+        self.0.parent_t_joint(i)
+    }
+    fn body(&self, i: usize) -> &excavator_dynamics::chain::RigidBody {
+        self.0.body(i)
+    }
+    fn gravity(&self) -> Vec3 {
+        self.0.gravity()
+    }
+}
+
+/// The stored segments (a fixed platform frame merged into the pitch frame's body) against the
+/// provided per-call combination, and both against the energy assembly over the individual
+/// bodies; `with_body` on the fixed frame must refresh the stored segment. Same rounding budget
+/// as `mass_matrix_equals_energy_assembly`: 1e-12 relative to max|A| (and to max|c + g|).
+#[test]
+fn segment_bodies_stored_and_provided_agree() {
+    let platform = 3; // the fixed frame of excavator_like
+    assert!(!excavator_like().joint(platform).is_moving());
+    let heavier = excavator_dynamics::chain::RigidBody::cuboid(
+        9000.0,
+        Vec3::new(-1.1, 0.2, -0.5),
+        3.2,
+        2.0,
+        1.4,
+    );
+    for chain in [tilted(), tilted().with_body(platform, heavier).unwrap()] {
+        let uncached = Uncached(chain.clone());
+        let mut ws = Workspace::new(&chain);
+        let mut wu = Workspace::new(&uncached);
+        for q in [Q, [-0.2, 0.4, -0.3, 0.5, -2.0, 1.0]] {
+            let a = mass(&chain, &mut ws, &q);
+            dynamics::mass_matrix(&uncached, &mut wu, &q).unwrap();
+            let e = energy_assembly_mass_matrix(&chain, &q);
+            let scale = max_abs(&e);
+            let au = wu.mass_matrix_ref();
+            for (k, (x, y)) in a.iter().zip(&e).enumerate() {
+                assert!((x - y).abs() <= 1e-12 * scale, "A[{k}] {x} vs {y}");
+                let u = au[(k % 6, k / 6)];
+                assert!((u - y).abs() <= 1e-12 * scale, "provided A[{k}] {u} vs {y}");
+            }
+            dynamics::nonlinear_effects(&chain, &mut ws, &q, &QD).unwrap();
+            dynamics::nonlinear_effects(&uncached, &mut wu, &q, &QD).unwrap();
+            let scale = max_abs(ws.bias());
+            for (x, y) in ws.bias().iter().zip(wu.bias()) {
+                assert!((x - y).abs() <= 1e-12 * scale, "c + g {x} vs {y}");
+            }
+        }
+    }
+}

@@ -46,6 +46,12 @@ impl RigidBody {
         RigidBody::new(0.0, Vec3::zeros(), Mat3::zeros())
     }
 
+    /// True for zero mass and zero inertia (a frame that only carries the chain on).
+    #[inline]
+    pub fn is_massless(&self) -> bool {
+        self.mass == 0.0 && self.inertia == Mat3::zeros()
+    }
+
     /// A uniform solid cuboid of side lengths `(a, b, c)` along the frame's x, y, z, centred at
     /// `com`: $I_{xx} = m(b^2+c^2)/12$ and cyclically.
     pub fn cuboid(mass: f64, com: Vec3, a: f64, b: f64, c: f64) -> Self {

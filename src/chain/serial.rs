@@ -34,6 +34,8 @@ pub struct SerialChain {
     dof: usize,
     coordinate: Vec<Option<usize>>,
     frame_of_coordinate: Vec<usize>,
+    /// The composite body of each coordinate's segment ([`MultibodyChain::segment_body`]).
+    segments: Vec<RigidBody>,
 }
 
 impl SerialChain {
@@ -60,7 +62,17 @@ impl SerialChain {
         body.validate(&format!("frames[{i}].body"))?;
         let mut c = self.clone();
         c.frames[i].body = body;
+        c.combine_segments();
         Ok(c)
+    }
+}
+
+impl SerialChain {
+    /// Recomputes the stored segment bodies from the frames.
+    fn combine_segments(&mut self) {
+        self.segments = (0..self.dof)
+            .map(|k| super::combine_segment(self, k))
+            .collect();
     }
 }
 
@@ -88,6 +100,13 @@ impl MultibodyChain for SerialChain {
     #[inline]
     fn gravity(&self) -> Vec3 {
         self.gravity
+    }
+    #[inline]
+    fn segment_body(&self, k: usize) -> RigidBody {
+        self.segments
+            .get(k)
+            .copied()
+            .unwrap_or_else(RigidBody::massless)
     }
     #[inline]
     fn dof(&self) -> usize {
@@ -189,13 +208,16 @@ impl SerialChainBuilder {
                 coordinate.push(None);
             }
         }
-        Ok(SerialChain {
+        let mut chain = SerialChain {
             dof: frame_of_coordinate.len(),
             frames: self.frames,
             gravity: self.gravity,
             coordinate,
             frame_of_coordinate,
-        })
+            segments: Vec::new(),
+        };
+        chain.combine_segments();
+        Ok(chain)
     }
 }
 

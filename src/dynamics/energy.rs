@@ -24,10 +24,9 @@ pub fn kinetic_energy<C: MultibodyChain + ?Sized>(
     prepare(chain, ws, q)?;
     let mut v = Motion::zero();
     let mut t = 0.0;
-    for (c, si) in ws.coordinate.iter().zip(&ws.inertia) {
-        if let Some(k) = *c {
-            (v, _) = propagate(v, Motion::zero(), ws.subspace[k], qd[k], 0.0);
-        }
+    // Segment by segment (the bodies before the first coordinate do not move).
+    for ((s, si), &qdk) in ws.subspace.iter().zip(&ws.inertia).zip(qd) {
+        (v, _) = propagate(v, Motion::zero(), *s, qdk, 0.0);
         t += v.dot(si.mul_motion(v));
     }
     let t = 0.5 * t;

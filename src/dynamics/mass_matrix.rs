@@ -4,7 +4,7 @@
 use super::{check_result, prepare};
 use crate::chain::MultibodyChain;
 use crate::error::Result;
-use crate::spatial::SpatialInertia;
+use crate::spatial::{Motion, SpatialInertia};
 use crate::workspace::Workspace;
 
 /// Computes the inertia matrix $A(q)$ (paper, eq. 4–5) into `ws`; read it with
@@ -35,46 +35,35 @@ pub fn mass_matrix<C: MultibodyChain + ?Sized>(
     check_result("mass matrix", &ws.mass)
 }
 
-/// The composite-rigid-body pass over the subspaces and inertias already in `ws`.
+/// The composite-rigid-body pass over the subspaces and segment inertias already in `ws`.
 pub(crate) fn crba(ws: &mut Workspace) {
     let n = ws.dof;
     let Workspace {
-        coordinate,
         subspace,
         inertia,
         mass,
         ..
     } = ws;
-    let mut composite = SpatialInertia::default();
-    for (c, si) in coordinate.iter().zip(inertia.iter()).rev() {
-        composite = composite.add(si);
-        let Some(k) = *c else { continue };
-        // Rows 0..=k of column k: the coordinates of frames up to this one.
-        let f = composite.mul_motion(subspace[k]);
-        for (x, s) in mass[k * n..k * n + k + 1].iter_mut().zip(&subspace[..=k]) {
-            *x = s.dot(f);
-        }
-    }
-    // The strict lower triangle by symmetry.
+    // The excavator's size gets its own instance, fully unrolled (the size is a constant there).
     if n == 6 {
-        mirror_upper::<6>(mass);
+        crba_kernel(6, &subspace[..6], &inertia[..6], &mut mass[..36]);
     } else {
-        for k in 0..n {
-            for l in 0..k {
-                mass[k + l * n] = mass[l + k * n];
-            }
-        }
+        crba_kernel(n, subspace, inertia, mass);
     }
 }
 
-/// Copies the strict upper triangle of the column-major `N × N` matrix `mass` to the lower one,
-/// for a size known at compile time (unrolled, no bounds checks).
-#[inline]
-fn mirror_upper<const N: usize>(mass: &mut [f64]) {
-    assert_eq!(mass.len(), N * N, "mass matrix storage is not N*N");
-    for k in 0..N {
-        for l in 0..k {
-            mass[k + l * N] = mass[l + k * N];
+/// Column `k` of $A$ (and row `k`, by symmetry): the composite inertia of segments `k..n` moving
+/// with $S_k$, projected on $S_0 \dots S_k$.
+#[inline(always)]
+fn crba_kernel(n: usize, subspace: &[Motion], inertia: &[SpatialInertia], mass: &mut [f64]) {
+    let mut composite = SpatialInertia::zero();
+    for k in (0..n).rev() {
+        composite = composite.add(&inertia[k]);
+        let f = composite.mul_motion(subspace[k]);
+        for (j, s) in subspace[..=k].iter().enumerate() {
+            let x = s.dot(f);
+            mass[k * n + j] = x;
+            mass[j * n + k] = x;
         }
     }
 }

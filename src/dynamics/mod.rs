@@ -115,11 +115,10 @@ pub(crate) fn prepare_unchecked<C: MultibodyChain + ?Sized>(
         inertia,
         ..
     } = ws;
-    for (i, (((t, a), c), si)) in world_t_frame
+    for (i, ((t, a), c)) in world_t_frame
         .iter_mut()
         .zip(axis_world.iter_mut())
         .zip(coordinate.iter())
-        .zip(inertia.iter_mut())
         .enumerate()
     {
         // Work on local copies: reading back what was just stored into the workspace stalls
@@ -128,8 +127,14 @@ pub(crate) fn prepare_unchecked<C: MultibodyChain + ?Sized>(
         let world_t_i = placement.to_transform();
         if let Some(k) = *c {
             subspace[k] = joint_subspace(chain.joint(i).kind, axis, world_t_i.translation);
+            // The bodies before the first coordinate never move and are left out.
+            let body = chain.segment_body(k);
+            inertia[k] = if body.is_massless() {
+                SpatialInertia::zero()
+            } else {
+                SpatialInertia::from_body(&body, &world_t_i)
+            };
         }
-        *si = SpatialInertia::from_body(chain.body(i), &world_t_i);
         *a = axis;
         *t = world_t_i;
     }

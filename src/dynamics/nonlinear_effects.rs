@@ -34,12 +34,11 @@ pub(crate) fn nonlinear_effects_prepared<C: MultibodyChain + ?Sized>(
 ) {
     let g = chain.gravity();
     let Workspace {
-        coordinate,
         subspace,
         inertia,
         wrench,
         bias,
         ..
     } = ws;
-    rnea_pass(coordinate, subspace, inertia, wrench, qd, None, g, bias);
+    rnea_pass(subspace, inertia, wrench, qd, None, g, bias);
 }

@@ -36,13 +36,12 @@ pub fn rnea<C: MultibodyChain + ?Sized>(
     prepare(chain, ws, q)?;
     let g = chain.gravity();
     let Workspace {
-        coordinate,
         subspace,
         inertia,
         wrench,
         ..
     } = ws;
-    rnea_pass(coordinate, subspace, inertia, wrench, qd, Some(qdd), g, tau);
+    rnea_pass(subspace, inertia, wrench, qd, Some(qdd), g, tau);
     check_result("tau (result)", tau)
 }
 
@@ -50,7 +49,38 @@ pub fn rnea<C: MultibodyChain + ?Sized>(
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub(crate) fn rnea_pass(
-    coordinate: &[Option<usize>],
+    subspace: &[Motion],
+    inertia: &[SpatialInertia],
+    wrench: &mut [Wrench],
+    qd: &[f64],
+    qdd: Option<&[f64]>,
+    gravity: Vec3,
+    tau: &mut [f64],
+) {
+    let n = tau.len();
+    // The excavator's size gets its own instance, fully unrolled (the size is a constant there).
+    if n == 6 {
+        let qdd = qdd.map(|x| &x[..6]);
+        rnea_kernel(
+            6,
+            &subspace[..6],
+            &inertia[..6],
+            &mut wrench[..6],
+            &qd[..6],
+            qdd,
+            gravity,
+            tau,
+        );
+    } else {
+        rnea_kernel(n, subspace, inertia, wrench, qd, qdd, gravity, tau);
+    }
+}
+
+/// The two Newton–Euler sweeps over the `n` segments.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn rnea_kernel(
+    n: usize,
     subspace: &[Motion],
     inertia: &[SpatialInertia],
     wrench: &mut [Wrench],
@@ -60,17 +90,16 @@ pub(crate) fn rnea_pass(
     tau: &mut [f64],
 ) {
     // Forward: velocities and accelerations, base accelerating at −g (gravity as an inertial
-    // force), and each body's wrench I a + v ×* I v.
+    // force), and each segment's wrench I a + v ×* I v.
     let mut v = Motion::zero();
     let mut a = Motion::new(Vec3::zeros(), -gravity);
-    for ((c, si), w) in coordinate.iter().zip(inertia).zip(wrench.iter_mut()) {
-        if let Some(k) = *c {
-            (v, a) = match qdd {
-                Some(x) => propagate(v, a, subspace[k], qd[k], x[k]),
-                None => propagate_bias(v, a, subspace[k], qd[k]),
-            };
-        }
-        *w = if si.massless {
+    for k in 0..n {
+        (v, a) = match qdd {
+            Some(x) => propagate(v, a, subspace[k], qd[k], x[k]),
+            None => propagate_bias(v, a, subspace[k], qd[k]),
+        };
+        let si = &inertia[k];
+        wrench[k] = if si.massless {
             Wrench::zero()
         } else {
             si.mul_motion(a).add(v.cross_force(si.mul_motion(v)))
@@ -78,10 +107,8 @@ pub(crate) fn rnea_pass(
     }
     // Backward: the wrench transmitted across each joint, projected on its subspace.
     let mut total = Wrench::zero();
-    for (c, w) in coordinate.iter().zip(wrench.iter()).rev() {
-        total = total.add(*w);
-        if let Some(k) = *c {
-            tau[k] = subspace[k].dot(total);
-        }
+    for k in (0..n).rev() {
+        total = total.add(wrench[k]);
+        tau[k] = subspace[k].dot(total);
     }
 }

@@ -293,6 +293,10 @@ impl MultibodyChain for Excavator {
         self.chain().gravity()
     }
     #[inline]
+    fn segment_body(&self, k: usize) -> RigidBody {
+        self.chain().segment_body(k)
+    }
+    #[inline]
     fn dof(&self) -> usize {
         self.chain().dof()
     }

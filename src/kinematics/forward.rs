@@ -3,7 +3,7 @@
 use super::acceleration::joint_subspace;
 use crate::chain::{JointKind, MultibodyChain};
 use crate::error::{check_finite_slice, Error, Result};
-use crate::spatial::{rot_axis_sin_cos, Mat3, Transform, Vec3};
+use crate::spatial::{rot_axis_sin_cos, sin_cos, Mat3, Transform, Vec3};
 use crate::workspace::Workspace;
 use num_traits::Float;
 
@@ -93,7 +93,7 @@ pub(crate) fn joint_sin_cos<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Work
     for (i, c) in ws.coordinate.iter().enumerate() {
         if let Some(k) = *c {
             if chain.joint(i).kind == JointKind::Revolute {
-                ws.sin_cos[k] = q[k].sin_cos();
+                ws.sin_cos[k] = sin_cos(q[k]);
             }
         }
     }

@@ -15,9 +15,11 @@
 mod mat3;
 mod spatial_vector;
 mod transform;
+mod trig;
 mod vec3;
 
 pub use mat3::{rot_axis, rot_axis_sin_cos, rot_x, rot_y, rot_z, Mat3};
 pub(crate) use spatial_vector::{Motion, SpatialInertia, Wrench};
 pub use transform::Transform;
+pub(crate) use trig::sin_cos;
 pub use vec3::Vec3;

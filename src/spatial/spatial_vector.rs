@@ -116,11 +116,8 @@ impl SpatialInertia {
     #[inline]
     pub(crate) fn from_body(body: &RigidBody, world_t_frame: &Transform) -> Self {
         let m = body.mass;
-        if m == 0.0 && body.inertia == Mat3::zeros() {
-            return SpatialInertia {
-                massless: true,
-                ..SpatialInertia::default()
-            };
+        if body.is_massless() {
+            return SpatialInertia::zero();
         }
         let r = &world_t_frame.rotation;
         let c = world_t_frame.transform_point(body.com);
@@ -175,6 +172,15 @@ impl SpatialInertia {
     }
 
     /// The sum of two inertias (a composite body).
+    /// The inertia of nothing (massless: its wrenches vanish).
+    #[inline]
+    pub(crate) fn zero() -> Self {
+        SpatialInertia {
+            massless: true,
+            ..SpatialInertia::default()
+        }
+    }
+
     #[inline]
     pub(crate) fn add(&self, o: &Self) -> Self {
         SpatialInertia {
