@@ -6,6 +6,7 @@ use crate::chain::MultibodyChain;
 use crate::error::{check_non_negative, check_positive, Error, Result};
 use crate::kinematics::{forward_kinematics, point_position};
 use crate::workspace::Workspace;
+use num_traits::Float;
 
 /// Geometry and oil of a double-acting hydraulic cylinder (see [`HydraulicCylinder`] for the
 /// stroke convention and the stiffness).
@@ -56,13 +57,12 @@ impl CylinderSpec {
 
     /// Piston area $A_p = \pi D^2 / 4$, m².
     pub fn piston_area(&self) -> f64 {
-        core::f64::consts::FRAC_PI_4 * self.bore * self.bore
+        cylinder_areas(self.bore, self.rod_diameter)[0]
     }
 
     /// Annulus area $A_r = \pi (D^2 - d^2) / 4$, m².
     pub fn annulus_area(&self) -> f64 {
-        core::f64::consts::FRAC_PI_4
-            * (self.bore * self.bore - self.rod_diameter * self.rod_diameter)
+        cylinder_areas(self.bore, self.rod_diameter)[1]
     }
 
     /// Shortest pin distance $l_{\min}$, m.
@@ -91,8 +91,12 @@ impl CylinderSpec {
                 max: hi,
             });
         }
-        let vp = self.piston_area() * (length - lo) + self.dead_volume_piston;
-        let vr = self.annulus_area() * (hi - length) + self.dead_volume_rod;
+        let [vp, vr] = chamber_volumes_at(
+            cylinder_areas(self.bore, self.rod_diameter),
+            [lo, hi],
+            [self.dead_volume_piston, self.dead_volume_rod],
+            length,
+        );
         if vp.is_nan() || vp <= 0.0 {
             return Err(Error::invalid(
                 format!("{name}.piston_chamber_volume"),
@@ -116,9 +120,37 @@ impl CylinderSpec {
     /// As [`chamber_volumes`](Self::chamber_volumes).
     pub fn stiffness_at(&self, name: &str, length: f64) -> Result<f64> {
         let (vp, vr) = self.chamber_volumes(name, length)?;
-        let (ap, ar) = (self.piston_area(), self.annulus_area());
-        Ok(self.bulk_modulus * (ap * ap / vp + ar * ar / vr))
+        let areas = cylinder_areas(self.bore, self.rod_diameter);
+        Ok(oil_spring_stiffness(self.bulk_modulus, areas, [vp, vr]))
     }
+}
+
+/// The piston and annulus areas $\lbrack A_p, A_r\rbrack = \lbrack \pi D^2/4, \pi(D^2 - d^2)/4\rbrack$
+/// (generic: shared with the exact sensitivities of `crate::sensitivity`).
+pub(crate) fn cylinder_areas<T: Float>(bore: T, rod: T) -> [T; 2] {
+    let c = T::from(core::f64::consts::FRAC_PI_4).expect("f64 fits");
+    [c * bore * bore, c * (bore * bore - rod * rod)]
+}
+
+/// The chamber volumes $\lbrack V_p, V_r\rbrack$ at pin distance `length` for the areas,
+/// the stroke limits $\lbrack l_{\min}, l_{\max}\rbrack$ and the dead volumes (unchecked).
+pub(crate) fn chamber_volumes_at<T: Float>(
+    areas: [T; 2],
+    limits: [T; 2],
+    dead: [T; 2],
+    length: T,
+) -> [T; 2] {
+    [
+        areas[0] * (length - limits[0]) + dead[0],
+        areas[1] * (limits[1] - length) + dead[1],
+    ]
+}
+
+/// The oil-spring stiffness $k = E(A_p^2/V_p + A_r^2/V_r)$.
+pub(crate) fn oil_spring_stiffness<T: Float>(bulk_modulus: T, areas: [T; 2], volumes: [T; 2]) -> T {
+    let [ap, ar] = areas;
+    let [vp, vr] = volumes;
+    bulk_modulus * (ap * ap / vp + ar * ar / vr)
 }
 
 /// A hydraulic cylinder between two pins, locked at a length: a linear oil spring of stiffness

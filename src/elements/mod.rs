@@ -41,6 +41,7 @@ mod scratch;
 mod support;
 
 pub use attachment::Attachment;
+pub(crate) use cylinder::{chamber_volumes_at, cylinder_areas, oil_spring_stiffness};
 pub use cylinder::{CylinderSpec, HydraulicCylinder};
 pub use joint_spring::JointSpring;
 pub use point_force::{ForceLaw, PointForce};

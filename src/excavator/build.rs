@@ -9,6 +9,7 @@ use crate::kinematics::{forward_kinematics, point_jacobian};
 use crate::spatial::{rot_z, Transform, Vec3};
 use crate::system::MechanicalSystem;
 use crate::workspace::Workspace;
+use num_traits::Float;
 
 /// Frame indices of the excavator's chain (see [`Excavator`](super::Excavator)).
 pub mod frames {
@@ -73,67 +74,101 @@ impl CylinderId {
     }
 }
 
+/// The placements ${}^{i-1}T_i$ of the chain's frames in their parents (before the joint
+/// motion), in the order of [`frames`]: identity for the base frames, $T(O_2)R_z(\psi)$ for
+/// the platform, $T(O_3)$, $T(l_3 e_x)$, $T(l_4 e_x)$ for boom, arm and bucket. Generic so that
+/// the exact sensitivities (crate::sensitivity) place the frames with dual numbers.
+pub(crate) fn frame_offsets<T: Float>(
+    slew_bearing: [T; 3],
+    boom_foot: [T; 3],
+    boom_length: T,
+    arm_length: T,
+    slew: f64,
+) -> [Transform<T>; 7] {
+    let z = T::zero();
+    let slew = T::from(slew).expect("f64 fits");
+    [
+        Transform::identity(),
+        Transform::identity(),
+        Transform::identity(),
+        Transform::new(rot_z(slew), Vec3::from_array(slew_bearing)),
+        Transform::from_translation(Vec3::from_array(boom_foot)),
+        Transform::from_translation(Vec3::new(boom_length, z, z)),
+        Transform::from_translation(Vec3::new(arm_length, z, z)),
+    ]
+}
+
+/// The joints of the chain's frames, in the order of [`frames`].
+pub(crate) fn frame_joints() -> [Joint; 7] {
+    [
+        Joint::prismatic(Vec3::unit_z()),
+        Joint::revolute(Vec3::unit_x()),
+        Joint::revolute(Vec3::unit_y()),
+        Joint::fixed(),
+        Joint::revolute(Vec3::unit_y()),
+        Joint::revolute(Vec3::unit_y()),
+        Joint::revolute(Vec3::unit_y()),
+    ]
+}
+
 /// The serial chain of the excavator for `params` and `pose` (not validated).
 pub(crate) fn build_chain(p: &ExcavatorParams, pose: &Pose) -> Result<SerialChain> {
     let bucket = p.bucket.rigid_body().combined(&p.payload.rigid_body());
-    SerialChain::builder()
-        .gravity(Vec3::new(0.0, 0.0, p.gravity))
-        .frame(
-            frames::NAMES[0],
-            Transform::identity(),
-            Joint::prismatic(Vec3::unit_z()),
-            RigidBody::massless(),
-        )
-        .frame(
-            frames::NAMES[1],
-            Transform::identity(),
-            Joint::revolute(Vec3::unit_x()),
-            RigidBody::massless(),
-        )
-        .frame(
-            frames::NAMES[2],
-            Transform::identity(),
-            Joint::revolute(Vec3::unit_y()),
-            p.undercarriage.rigid_body(),
-        )
-        .frame(
-            frames::NAMES[3],
-            Transform::new(rot_z(pose.slew), Vec3::from_array(p.slew_bearing)),
-            Joint::fixed(),
-            p.platform.rigid_body(),
-        )
-        .frame(
-            frames::NAMES[4],
-            Transform::from_translation(Vec3::from_array(p.boom_foot)),
-            Joint::revolute(Vec3::unit_y()),
-            p.boom.rigid_body(),
-        )
-        .frame(
-            frames::NAMES[5],
-            Transform::from_translation(Vec3::new(p.boom_length, 0.0, 0.0)),
-            Joint::revolute(Vec3::unit_y()),
-            p.arm.rigid_body(),
-        )
-        .frame(
-            frames::NAMES[6],
-            Transform::from_translation(Vec3::new(p.arm_length, 0.0, 0.0)),
-            Joint::revolute(Vec3::unit_y()),
-            bucket,
-        )
-        .build()
+    let bodies = [
+        RigidBody::massless(),
+        RigidBody::massless(),
+        p.undercarriage.rigid_body(),
+        p.platform.rigid_body(),
+        p.boom.rigid_body(),
+        p.arm.rigid_body(),
+        bucket,
+    ];
+    let offsets = frame_offsets(
+        p.slew_bearing,
+        p.boom_foot,
+        p.boom_length,
+        p.arm_length,
+        pose.slew,
+    );
+    let mut builder = SerialChain::builder().gravity(Vec3::new(0.0, 0.0, p.gravity));
+    for (i, joint) in frame_joints().into_iter().enumerate() {
+        builder = builder.frame(frames::NAMES[i], offsets[i], joint, bodies[i]);
+    }
+    builder.build()
 }
 
-/// The equivalent single cylinder of `c.count` identical cylinders in parallel: areas and
-/// dead volumes scale by $n$ (diameters by $\sqrt n$), so $k = nE(A_p^2/V_p + A_r^2/V_r)$.
+/// The equivalent single cylinder of `count` identical cylinders in parallel: areas and dead
+/// volumes scale by $n$ (diameters by $\sqrt n$), so $k = nE(A_p^2/V_p + A_r^2/V_r)$. Returns
+/// `(bore, rod, [dead_volume_piston, dead_volume_rod])`; generic for the exact sensitivities.
+pub(crate) fn parallel_equivalent<T: Float>(
+    bore: T,
+    rod: T,
+    dead_volumes: [T; 2],
+    count: T,
+) -> (T, T, [T; 2]) {
+    let root = count.sqrt();
+    (
+        bore * root,
+        rod * root,
+        [dead_volumes[0] * count, dead_volumes[1] * count],
+    )
+}
+
+/// The [`CylinderSpec`] of the [`parallel_equivalent`] of `c`.
 pub(crate) fn cylinder_spec(c: &CylinderParams, bulk_modulus: f64) -> CylinderSpec {
-    let root = c.count.sqrt();
+    let (bore, rod, dead) = parallel_equivalent(
+        c.bore,
+        c.rod,
+        [c.dead_volume_piston, c.dead_volume_rod],
+        c.count,
+    );
     CylinderSpec {
-        bore: c.bore * root,
-        rod_diameter: c.rod * root,
+        bore,
+        rod_diameter: rod,
         stroke: c.stroke,
         retracted_length: c.retracted_length,
-        dead_volume_piston: c.dead_volume_piston * c.count,
-        dead_volume_rod: c.dead_volume_rod * c.count,
+        dead_volume_piston: dead[0],
+        dead_volume_rod: dead[1],
         bulk_modulus,
     }
 }
@@ -234,51 +269,63 @@ pub(crate) fn levelling_preloads<C: MultibodyChain>(
         let gi = [jv[0].z, jv[1].z, jv[2].z];
         grads.push(gi);
     }
-    let lambda = even_loads(&grads, qg).ok_or_else(|| {
-        Error::invalid(
-            "supports",
-            p.supports.len() as f64,
-            "the weight acts outside the support polygon at this pose: the machine tips",
-        )
-    })?;
-    Ok(grads.iter().map(|gi| 1.0 / dot3(&lambda, gi)).collect())
+    let lambda = even_loads(&grads, qg).ok_or_else(|| tipping_error(p))?;
+    Ok(loads_from_multipliers(&grads, &lambda))
 }
 
-fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+/// The error of a stance that cannot carry the machine.
+pub(crate) fn tipping_error(p: &ExcavatorParams) -> Error {
+    Error::invalid(
+        "supports",
+        p.supports.len() as f64,
+        "the weight acts outside the support polygon at this pose: the machine tips",
+    )
+}
+
+/// The loads $F_i = 1/(\lambda\cdot g_i)$ of the dual optimum $\lambda$.
+pub(crate) fn loads_from_multipliers<T: Float>(grads: &[[T; 3]], lambda: &[T; 3]) -> Vec<T> {
+    grads.iter().map(|gi| dot3(lambda, gi).recip()).collect()
+}
+
+fn dot3<T: Float>(a: &[T; 3], b: &[T; 3]) -> T {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Maximizes the concave dual $D(\lambda) = \sum_i \ln(\lambda\cdot g_i) - \lambda\cdot Q$ by
 /// Newton's method with backtracking; `None` if the problem is infeasible (no positive loads)
-/// or the iteration fails.
-fn even_loads(grads: &[[f64; 3]], q: [f64; 3]) -> Option<[f64; 3]> {
-    let n = grads.len() as f64;
-    if q[0].is_nan() || q[0] <= 0.0 {
+/// or the iteration fails. Generic over the scalar: run on dual numbers (crate::sensitivity)
+/// the iteration carries the derivative of the optimum along, and the final full Newton step
+/// makes it the implicit-function derivative to the accuracy of the optimum.
+pub(crate) fn even_loads<T: Float>(grads: &[[T; 3]], q: [T; 3]) -> Option<[T; 3]> {
+    let c = |x: f64| T::from(x).expect("f64 fits");
+    let (zero, one) = (T::zero(), T::one());
+    let n = c(grads.len() as f64);
+    if q[0].is_nan() || q[0] <= zero {
         return None;
     }
-    let dual = |l: &[f64; 3]| -> Option<f64> {
+    let dual = |l: &[T; 3]| -> Option<T> {
         let mut d = -dot3(l, &q);
         for g in grads {
             let s = dot3(l, g);
-            if s.is_nan() || s <= 0.0 {
+            if s.is_nan() || s <= zero {
                 return None;
             }
-            d += s.ln();
+            d = d + s.ln();
         }
         Some(d)
     };
     // Equal loads W/n as the start (g_i\lbrack 0\rbrack = 1 for the heave coordinate).
-    let mut l = [n / q[0], 0.0, 0.0];
+    let mut l = [n / q[0], zero, zero];
     let mut d = dual(&l)?;
     for _ in 0..100 {
         let mut grad = [-q[0], -q[1], -q[2]];
-        let mut hess = [[0.0; 3]; 3];
+        let mut hess = [[zero; 3]; 3];
         for g in grads {
             let s = dot3(&l, g);
             for r in 0..3 {
-                grad[r] += g[r] / s;
-                for c in 0..3 {
-                    hess[r][c] += g[r] * g[c] / (s * s);
+                grad[r] = grad[r] + g[r] / s;
+                for cc in 0..3 {
+                    hess[r][cc] = hess[r][cc] + g[r] * g[cc] / (s * s);
                 }
             }
         }
@@ -289,24 +336,24 @@ fn even_loads(grads: &[[f64; 3]], q: [f64; 3]) -> Option<[f64; 3]> {
         // full step is safe and brings it to ~1e-24: take it and stop. (A tighter test cannot be
         // met in f64: the sufficient-increase condition below then asks for less than one ulp of
         // `d`, and the line search failed at the optimum, reporting a false tip-over.)
-        if decrement < 1e-12 * (1.0 + d.abs()) {
+        if decrement < c(1e-12) * (one + d.abs()) {
             let last = [l[0] + step[0], l[1] + step[1], l[2] + step[2]];
             return Some(if dual(&last).is_some() { last } else { l });
         }
-        let mut t = 1.0;
+        let mut t = one;
         loop {
             let trial = [l[0] + t * step[0], l[1] + t * step[1], l[2] + t * step[2]];
             if let Some(dt) = dual(&trial) {
-                if dt >= d + 0.25 * t * decrement {
+                if dt >= d + c(0.25) * t * decrement {
                     l = trial;
                     d = dt;
                     break;
                 }
             }
-            t *= 0.5;
-            if t < 1e-12 {
+            t = t * c(0.5);
+            if t < c(1e-12) {
                 // No increase is measurable any more: converged to rounding, or stuck.
-                return (decrement < 1e-8 * (1.0 + d.abs())).then_some(l);
+                return (decrement < c(1e-8) * (one + d.abs())).then_some(l);
             }
         }
     }
@@ -315,18 +362,18 @@ fn even_loads(grads: &[[f64; 3]], q: [f64; 3]) -> Option<[f64; 3]> {
 
 /// Solves the 3×3 system `a x = b` by Cramer's rule; `None` if `a` is singular (relative
 /// determinant below 1e-12).
-fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: &[[f64; 3]; 3]| {
+fn solve3<T: Float>(a: [[T; 3]; 3], b: [T; 3]) -> Option<[T; 3]> {
+    let det = |m: &[[T; 3]; 3]| {
         m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
             - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let d = det(&a);
     let scale = a[0][0] * a[1][1] * a[2][2];
-    if d.is_nan() || d.abs() <= 1e-12 * scale.abs() {
+    if d.is_nan() || d.abs() <= T::from(1e-12).expect("f64 fits") * scale.abs() {
         return None;
     }
-    let mut x = [0.0; 3];
+    let mut x = [T::zero(); 3];
     for (c, slot) in x.iter_mut().enumerate() {
         let mut m = a;
         for r in 0..3 {

@@ -52,6 +52,10 @@ mod pose;
 mod simulation;
 
 pub use analysis::{run_analysis, AnalysisOptions, AnalysisReport, StepperChoice};
+pub(crate) use build::{
+    even_loads, frame_joints, frame_offsets, loads_from_multipliers, parallel_equivalent,
+    tipping_error,
+};
 pub use build::{frames, CylinderId};
 pub use layout::{diagonal_stance, BaseStiffness};
 pub use model::Excavator;

@@ -400,6 +400,14 @@ impl ExcavatorParams {
         }
     }
 
+    /// The set with every scalar replaced by `f(name, value)` (in the order of
+    /// [`names`](Self::names)), e.g. a tangent set for the exact sensitivities.
+    pub(crate) fn map_scalars(&self, mut f: impl FnMut(&str, f64) -> f64) -> ExcavatorParams {
+        let mut out = self.clone();
+        out.visit(&mut |n, v| *v = f(n, *v));
+        out
+    }
+
     /// Total mass of all parts with the payload, kg.
     pub fn total_mass(&self) -> f64 {
         self.undercarriage.mass

@@ -29,7 +29,8 @@ pub struct MatrixDerivative {
     pub dm: Mat<f64>,
     /// $\partial K/\partial p_k$.
     pub dk: Mat<f64>,
-    /// The step $h_k$ used.
+    /// The step $h_k$ used (`0` for exact derivatives, see
+    /// [`ParametricModel::matrix_derivatives`]).
     pub step: f64,
 }
 

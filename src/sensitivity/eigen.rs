@@ -1,7 +1,7 @@
 //! [`eigen_sensitivities`]: $\partial\lambda_i/\partial p_k$ and $\partial v_i/\partial p_k$ for
 //! every mode and parameter (formulas in the [module documentation](super)).
 
-use super::difference::{matrix_derivatives, DifferenceOptions, MatrixDerivative};
+use super::difference::{DifferenceOptions, MatrixDerivative};
 use super::model::ParametricModel;
 use super::table::SensitivityTable;
 use crate::error::{Error, Result};
@@ -110,7 +110,7 @@ pub fn eigen_sensitivities<P: ParametricModel + ?Sized>(
     options: &DifferenceOptions,
 ) -> Result<EigenSensitivity> {
     let (m, k) = model.matrices(p)?;
-    let derivatives = matrix_derivatives(model, p, options)?;
+    let derivatives = model.matrix_derivatives(p, options)?;
     let modal = ModalAnalysis::undamped(m.as_ref(), k.as_ref())?;
     from_parts(model, p, modal, derivatives)
 }

@@ -60,11 +60,16 @@
 //! ```
 
 mod difference;
+mod dual;
 mod eigen;
+mod exact;
+mod geometry;
 mod model;
 mod table;
 
 pub use difference::{matrix_derivatives, DifferenceOptions, MatrixDerivative};
+pub use dual::Dual;
 pub use eigen::{eigen_sensitivities, EigenSensitivity};
+pub use geometry::ExcavatorGeometry;
 pub use model::{Configuration, ExcavatorModel, ParametricModel};
 pub use table::SensitivityTable;

@@ -1,5 +1,6 @@
 //! [`ParametricModel`] and the excavator as one: parameter vector in, $(M, K)$ out.
 
+use super::difference::{DifferenceOptions, MatrixDerivative};
 use crate::error::{check_finite_slice, Error, Result};
 use crate::excavator::{Excavator, ExcavatorParams, Pose};
 use crate::system::StiffnessChoice;
@@ -23,6 +24,22 @@ pub trait ParametricModel {
     /// A typical magnitude of parameter `k`, used to scale difference steps and fit variables
     /// when the parameter's value is near zero (a coordinate of a point, a product of inertia).
     fn typical_magnitude(&self, k: usize) -> f64;
+
+    /// $\partial M/\partial p_k$ and $\partial K/\partial p_k$ at `p` for every parameter, used by
+    /// [`eigen_sensitivities`](super::eigen_sensitivities) and the model updating. The default
+    /// is the fourth-order central difference [`matrix_derivatives`](super::matrix_derivatives)
+    /// with `options`; a model that can differentiate itself exactly overrides it
+    /// ([`ExcavatorModel`] does, with dual numbers, and ignores `options`).
+    ///
+    /// # Errors
+    /// A bad `p`; the model's errors at `p` (or at a difference step).
+    fn matrix_derivatives(
+        &self,
+        p: &[f64],
+        options: &DifferenceOptions,
+    ) -> Result<Vec<MatrixDerivative>> {
+        super::difference::matrix_derivatives(self, p, options)
+    }
 }
 
 /// Where the excavator's matrices are evaluated.
@@ -120,6 +137,16 @@ impl ExcavatorModel {
         self
     }
 
+    /// Where the matrices are evaluated.
+    pub fn configuration(&self) -> &Configuration {
+        &self.configuration
+    }
+
+    /// The stiffness choice (elastic or full).
+    pub fn stiffness(&self) -> StiffnessChoice {
+        self.stiffness
+    }
+
     /// The selected parameters' values in the base set.
     pub fn initial_values(&self) -> Vec<f64> {
         self.names
@@ -199,8 +226,19 @@ impl ParametricModel for ExcavatorModel {
         Ok((m, k))
     }
 
+    /// Exact, by dual numbers through [`ExcavatorGeometry`](super::ExcavatorGeometry) (see the
+    /// [module documentation](super)); `options` are not used. The field `step` of every
+    /// result is `0`.
+    fn matrix_derivatives(
+        &self,
+        p: &[f64],
+        _options: &DifferenceOptions,
+    ) -> Result<Vec<MatrixDerivative>> {
+        super::exact::exact_matrix_derivatives(self, p)
+    }
+
     /// The magnitude of the base value, or for a value near zero a length of 1 m, an inertia
-    /// product of 100 kg·m², a damping of 1e4 N·s/m.
+    /// product of 100 kg·m², a damping of 1e4 N·s/m, a dead volume of 1e-3 m³.
     fn typical_magnitude(&self, k: usize) -> f64 {
         let name = self.names[k].split('&').next().unwrap_or("");
         let v = self.base.get(name).unwrap_or(0.0).abs();
@@ -208,6 +246,8 @@ impl ParametricModel for ExcavatorModel {
             100.0
         } else if name.ends_with("damping") {
             1e4
+        } else if name.contains("dead_volume") {
+            1e-3
         } else {
             1.0
         };

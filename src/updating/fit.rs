@@ -5,7 +5,7 @@ use super::mac::best_match;
 use super::targets::{MatrixKind, Quantity, Targets};
 use crate::error::{check_finite_slice, Error, Result};
 use crate::modal::ModalAnalysis;
-use crate::sensitivity::{matrix_derivatives, DifferenceOptions, ParametricModel};
+use crate::sensitivity::{DifferenceOptions, ParametricModel};
 use core::fmt;
 use faer::Mat;
 
@@ -216,7 +216,7 @@ impl<P: ParametricModel + ?Sized> LeastSquares for Problem<'_, P> {
     /// $v_i^\mathsf{T}(K' - \lambda_i M')v_i / (2\omega_i)$.
     fn jacobian(&self, x: &[f64]) -> Result<Mat<f64>> {
         let Evaluation { pairs, modal, .. } = evaluate(self.model, self.targets, x)?;
-        let derivatives = matrix_derivatives(self.model, x, &self.difference)?;
+        let derivatives = self.model.matrix_derivatives(x, &self.difference)?;
         let n = self.model.dim();
         let mut j = Mat::<f64>::zeros(self.targets.len(), derivatives.len());
         for (row, t) in self.targets.items().iter().enumerate() {

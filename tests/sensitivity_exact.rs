@@ -1,0 +1,235 @@
+//! Exact matrix derivatives (issue 8): the dual-number energies of
+//! [`ExcavatorGeometry`] against the crate's own matrices, the exact $\partial M/\partial p$,
+//! $\partial K/\partial p$ against high-order central differences of the assembled matrices, and
+//! the eigenvalue sensitivities built on them against central differences of the eigenvalues.
+
+use excavator_dynamics::chain::MultibodyChain;
+use excavator_dynamics::excavator::{Excavator, ExcavatorParams, Pose};
+use excavator_dynamics::modal::ModalAnalysis;
+use excavator_dynamics::reference::table1_q;
+use excavator_dynamics::sensitivity::{
+    eigen_sensitivities, matrix_derivatives, Configuration, ExcavatorGeometry, ExcavatorModel,
+    ParametricModel,
+};
+use excavator_dynamics::system::StiffnessChoice;
+use faer::Mat;
+use proptest::prelude::*;
+
+fn max_abs(m: &Mat<f64>) -> f64 {
+    let mut a = 0.0_f64;
+    for c in 0..m.ncols() {
+        for r in 0..m.nrows() {
+            a = a.max(m[(r, c)].abs());
+        }
+    }
+    a
+}
+
+/// `max |a - b| / max |b|`.
+fn rel_diff(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
+    let mut d = 0.0_f64;
+    for c in 0..a.ncols() {
+        for r in 0..a.nrows() {
+            d = d.max((a[(r, c)] - b[(r, c)]).abs());
+        }
+    }
+    d / max_abs(b)
+}
+
+/// The generic energies at `q` against the crate's CRBA mass matrix, element-Hessian rigidity
+/// matrices and potential: two independent algorithms (kinetic-energy velocities by forward
+/// differentiation and second derivatives of the potential by nested duals, against the
+/// composite-rigid-body algorithm and analytic point Hessians).
+fn check_against_crate(ex: &Excavator, q: &[f64]) {
+    let g = ExcavatorGeometry::of(ex);
+    // 1e-12 relative to the largest entry: both sides are O(10) roundings of sums of products
+    // of entries of that size (the elastic B has entries 1e4..1e9 N/m, so the small ones are
+    // compared in absolute terms against 1e-12 of the largest, i.e. ~1e-3 N/m).
+    let tol = 1e-12;
+    let a = g.mass_matrix(q).unwrap();
+    let e = rel_diff(&a, &ex.mass_matrix(q).unwrap());
+    assert!(e < tol, "A at {q:?}: {e:e}");
+    let b = g.rigidity_matrix(q, StiffnessChoice::Elastic).unwrap();
+    let e = rel_diff(&b, &ex.elastic_rigidity_matrix(q).unwrap());
+    assert!(e < tol, "B_el at {q:?}: {e:e}");
+    let b = g.rigidity_matrix(q, StiffnessChoice::Full).unwrap();
+    let e = rel_diff(&b, &ex.rigidity_matrix(q).unwrap());
+    assert!(e < tol, "B at {q:?}: {e:e}");
+    // The potential: the same energy (elastic ~1e3 J, gravity ~1e5 J), to 1e-12 of the
+    // gravity magnitude m g |z|.
+    let v = g.potential(q, StiffnessChoice::Full).unwrap();
+    let v_ref = ex.potential(q).unwrap();
+    let scale = ex.params().total_mass() * ex.params().gravity * 3.0;
+    assert!((v - v_ref).abs() < 1e-12 * scale, "V {v} vs {v_ref}");
+}
+
+#[test]
+fn generic_energies_reproduce_the_crates_matrices() {
+    let ex = Excavator::bth600();
+    let q_star = ex.static_equilibrium().unwrap();
+    check_against_crate(&ex, &ex.locked_q());
+    check_against_crate(&ex, &q_star);
+    let dq = table1_q();
+    let q1: Vec<f64> = q_star.iter().zip(dq).map(|(a, d)| a + d).collect();
+    check_against_crate(&ex, &q1);
+    // The gradient vanishes at the crate's equilibrium (its Newton residual is ~1e-9 N of
+    // forces ~1e5 N; 1e-6 leaves room for the conditioning of B).
+    let g = ExcavatorGeometry::of(&ex);
+    let grad = g.gradient(&q_star, StiffnessChoice::Full).unwrap();
+    assert!(grad.iter().all(|x| x.abs() < 1e-6), "{grad:?}");
+    // Another machine: different pose and a payload-free bucket.
+    let mut p = ExcavatorParams::bth600();
+    p.payload.mass = 0.0;
+    p.payload.inertia = [0.0; 6];
+    let ex2 = Excavator::new(p, Pose::from_degrees(30.0, -20.0, -70.0, 140.0)).unwrap();
+    check_against_crate(&ex2, &ex2.locked_q());
+    check_against_crate(&ex2, &ex2.static_equilibrium().unwrap());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// At random configurations around the locked pose (±0.02 m heave, ±0.05 rad of every
+    /// angle, within the cylinders' strokes).
+    #[test]
+    fn generic_energies_match_at_random_q(d in prop::array::uniform6(-1.0_f64..1.0)) {
+        let ex = Excavator::bth600();
+        let q0 = ex.locked_q();
+        let scale = [0.02, 0.05, 0.05, 0.05, 0.05, 0.05];
+        let q: Vec<f64> = (0..6).map(|i| q0[i] + scale[i] * d[i]).collect();
+        check_against_crate(&ex, &q);
+    }
+}
+
+/// One parameter of each family, and further kinds: mass, inertia, length, stiffness, bulk
+/// modulus, mass centre, bore, plus gravity, a frame offset, a pin, a payload mass (bucket and
+/// payload combination), a cylinder count, a dead volume, a rod, a tied pair.
+const NAMES: [&str; 16] = [
+    "boom.mass",
+    "arm.iyy",
+    "boom_length",
+    "supports[1].stiffness",
+    "oil_bulk_modulus",
+    "boom.com.x",
+    "arm_cylinder.bore",
+    "gravity",
+    "slew_bearing.x",
+    "boom_cylinder.base_pin.z",
+    "payload.mass",
+    "boom_cylinder.count",
+    "bucket_cylinder.dead_volume_piston",
+    "arm_cylinder.rod",
+    "boom.iyy&boom.izz",
+    "platform.com.z",
+];
+
+/// Exact derivatives against the fourth-order central difference of the assembled matrices
+/// (η = 1e-3). The difference's truncation is ~η⁴/30 ≈ 3e-14 and its rounding ~ε_X/η with the
+/// entries' accuracy ε_X ≈ 1e-13 (through the equilibrium q*(p), the levelling and the Newton
+/// solve) i.e. ~1e-10 of the largest derivative entry; 1e-7 leaves room for entries that are
+/// small against the largest one. A derivative matrix that is zero (a stiffness does not move
+/// M at the locked pose) is compared in absolute terms: 1e-9 of the matrix itself per unit of
+/// the parameter's magnitude (the difference's rounding is ~1e-13·|X|/h).
+fn compare_with_differences(model: &ExcavatorModel, label: &str) {
+    let p = model.initial_values();
+    let exact = model.matrix_derivatives(&p, &Default::default()).unwrap();
+    let fd = matrix_derivatives(model, &p, &Default::default()).unwrap();
+    let (m, k) = model.matrices(&p).unwrap();
+    for (i, name) in model.parameter_names().iter().enumerate() {
+        assert_eq!(exact[i].step, 0.0);
+        let typ = model.typical_magnitude(i);
+        for (what, e, f, x) in [
+            ("dM", &exact[i].dm, &fd[i].dm, &m),
+            ("dK", &exact[i].dk, &fd[i].dk, &k),
+        ] {
+            let floor = 1e-9 * max_abs(x) / typ;
+            let mut worst = 0.0_f64;
+            for c in 0..6 {
+                for r in 0..6 {
+                    worst = worst.max((e[(r, c)] - f[(r, c)]).abs());
+                }
+            }
+            let tol = 1e-7 * max_abs(f) + floor;
+            assert!(
+                worst <= tol,
+                "{label} {name} {what}: |exact - fd| = {worst:e} > {tol:e} (max |fd| {:e})",
+                max_abs(f)
+            );
+        }
+    }
+}
+
+#[test]
+fn exact_matrix_derivatives_match_differences_locked() {
+    let model = ExcavatorModel::bth600(&NAMES)
+        .unwrap()
+        .with_configuration(Configuration::Locked);
+    compare_with_differences(&model, "locked, elastic");
+    let model = model.with_stiffness(StiffnessChoice::Full);
+    compare_with_differences(&model, "locked, full");
+}
+
+#[test]
+fn exact_matrix_derivatives_match_differences_at_equilibrium() {
+    let model = ExcavatorModel::bth600(&NAMES).unwrap();
+    compare_with_differences(&model, "equilibrium, elastic");
+    let model = model.with_stiffness(StiffnessChoice::Full);
+    compare_with_differences(&model, "equilibrium, full");
+    let model = ExcavatorModel::bth600(&NAMES[..8])
+        .unwrap()
+        .with_configuration(Configuration::EquilibriumOffset(table1_q()));
+    compare_with_differences(&model, "table 1 state, elastic");
+}
+
+/// The eigenvalues at `p`.
+fn eigenvalues(model: &ExcavatorModel, p: &[f64]) -> Vec<f64> {
+    let (m, k) = model.matrices(p).unwrap();
+    let modal = ModalAnalysis::undamped(m.as_ref(), k.as_ref()).unwrap();
+    modal.modes().iter().map(|m| m.omega_squared()).collect()
+}
+
+/// ∂λ/∂p from the exact matrix derivatives against the central difference of the eigenvalues,
+/// h = 1e-4 of the parameter (truncation h²λ'''/6 ~ 1e-8 of λ, rounding ~1e-13/2h ~ 1e-9):
+/// relative 1e-5 (issue 8), against a floor of 1e-6 of (λ/|p|) for sensitivities that vanish
+/// to rounding.
+fn check_eigen(model: &ExcavatorModel, label: &str) {
+    let p = model.initial_values();
+    let s = eigen_sensitivities(model, &p, &Default::default()).unwrap();
+    for k in 0..p.len() {
+        let h = 1e-4 * model.typical_magnitude(k);
+        let mut pp = p.clone();
+        pp[k] = p[k] + h;
+        let lp = eigenvalues(model, &pp);
+        pp[k] = p[k] - h;
+        let lm = eigenvalues(model, &pp);
+        for i in 0..6 {
+            let fd = (lp[i] - lm[i]) / (2.0 * h);
+            let an = s.d_lambda(i, k);
+            let floor = 1e-6 * s.omega_squared(i).abs() / model.typical_magnitude(k);
+            let err = (an - fd).abs() / fd.abs().max(floor);
+            assert!(
+                err < 1e-5,
+                "{label} {}: mode {i}: exact {an:e} vs difference {fd:e} (rel {err:e})",
+                model.parameter_names()[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn eigenvalue_sensitivities_locked_and_equilibrium() {
+    let names = &NAMES[..8];
+    let model = ExcavatorModel::bth600(names)
+        .unwrap()
+        .with_configuration(Configuration::Locked);
+    check_eigen(&model, "locked");
+    check_eigen(
+        &model.clone().with_stiffness(StiffnessChoice::Full),
+        "locked, full",
+    );
+    let model = ExcavatorModel::bth600(names).unwrap();
+    check_eigen(&model, "equilibrium");
+    check_eigen(
+        &model.with_stiffness(StiffnessChoice::Full),
+        "equilibrium, full",
+    );
+}
