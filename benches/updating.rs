@@ -1,11 +1,13 @@
 //! Sensitivities and model updating of the BTH-600: one model evaluation (build, q*, A, B),
-//! the eigen-sensitivities to three parameters, and the default fit of the three bores.
+//! the matrix derivatives (exact and by differences), the eigen-sensitivities to three parameters, and the default fit of the three bores.
 //!
 //! Run: `cargo bench --bench updating -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use excavator_dynamics::reference;
-use excavator_dynamics::sensitivity::{eigen_sensitivities, ExcavatorModel, ParametricModel};
+use excavator_dynamics::sensitivity::{
+    eigen_sensitivities, matrix_derivatives, ExcavatorModel, ParametricModel,
+};
 use excavator_dynamics::updating::{update_model, Bounds, FitOptions, MatrixKind, Targets};
 use std::hint::black_box;
 
@@ -15,12 +17,37 @@ const BORES: [&str; 3] = [
     "bucket_cylinder.bore",
 ];
 
+const FAMILIES: [&str; 7] = [
+    "arm.mass",
+    "boom.iyy",
+    "arm_length",
+    "supports[0].stiffness",
+    "oil_bulk_modulus",
+    "bucket.com.x",
+    "bucket_cylinder.bore",
+];
+
 fn bench(c: &mut Criterion) {
     let model = ExcavatorModel::bth600(&BORES).unwrap();
     let p = model.initial_values();
     c.benchmark_group("parametric_model_matrices")
         .bench_function("bth600_equilibrium", |b| {
             b.iter(|| model.matrices(black_box(&p)).unwrap())
+        });
+    // The matrix derivatives for one parameter of each family at q*: exact (dual numbers,
+    // the model's override) against the fourth-order difference of the assembled matrices.
+    let families = ExcavatorModel::bth600(&FAMILIES).unwrap();
+    let pf = families.initial_values();
+    c.benchmark_group("matrix_derivatives")
+        .bench_function("exact_7_parameters", |b| {
+            b.iter(|| {
+                families
+                    .matrix_derivatives(black_box(&pf), &Default::default())
+                    .unwrap()
+            })
+        })
+        .bench_function("differences_7_parameters", |b| {
+            b.iter(|| matrix_derivatives(&families, black_box(&pf), &Default::default()).unwrap())
         });
     c.benchmark_group("eigen_sensitivities")
         .bench_function("bth600_3_parameters", |b| {

@@ -233,3 +233,66 @@ fn eigenvalue_sensitivities_locked_and_equilibrium() {
         "equilibrium, full",
     );
 }
+
+/// The difference of the assembled matrices converges to the exact derivative at its order:
+/// for the arm and boom lengths (whose cylinder stiffness varies on the short scale
+/// $V_0/A_p \approx 0.1$ m, so the fourth-order truncation dominates the rounding at
+/// η = 1e-3 and 5e-4) halving the step divides |exact − difference| by 2⁴ = 16; the band
+/// 10..25 allows the rounding part (~1e-10 relative) and the next-order term.
+#[test]
+fn differences_converge_to_the_exact_derivative_at_fourth_order() {
+    use excavator_dynamics::sensitivity::DifferenceOptions;
+    let names = ["boom_length", "arm_length"];
+    let model = ExcavatorModel::bth600(&names)
+        .unwrap()
+        .with_configuration(Configuration::Locked);
+    let p = model.initial_values();
+    let exact = model.matrix_derivatives(&p, &Default::default()).unwrap();
+    let err = |eta: f64| -> Vec<f64> {
+        let fd = matrix_derivatives(&model, &p, &DifferenceOptions { relative_step: eta }).unwrap();
+        (0..names.len())
+            .map(|k| {
+                let mut worst = 0.0_f64;
+                for c in 0..6 {
+                    for r in 0..6 {
+                        worst = worst.max((exact[k].dk[(r, c)] - fd[k].dk[(r, c)]).abs());
+                    }
+                }
+                worst
+            })
+            .collect()
+    };
+    let (e1, e2) = (err(1e-3), err(5e-4));
+    for k in 0..names.len() {
+        let ratio = e1[k] / e2[k];
+        assert!(
+            (10.0..25.0).contains(&ratio),
+            "{}: error {:e} at η = 1e-3, {:e} at 5e-4: ratio {ratio}",
+            names[k],
+            e1[k],
+            e2[k]
+        );
+    }
+}
+
+#[test]
+fn exact_derivatives_reject_bad_parameters() {
+    let model = ExcavatorModel::bth600(&["boom.mass", "arm_cylinder.bore"]).unwrap();
+    let e = model
+        .matrix_derivatives(&[1100.0], &Default::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("parameters"), "{e}");
+    let e = model
+        .matrix_derivatives(&[f64::NAN, 0.1], &Default::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("parameters"), "{e}");
+    let e = model
+        .matrix_derivatives(&[-5.0, 0.1], &Default::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("boom.mass"), "{e}");
+    // A rod as thick as the bore.
+    let e = model
+        .matrix_derivatives(&[1100.0, 0.07], &Default::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("arm_cylinder"), "{e}");
+}

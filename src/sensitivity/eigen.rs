@@ -221,6 +221,8 @@ mod tests {
         // other derivative 0; shapes fixed (e1, e2/√m): dv1/dm = −½ m^{-3/2} e2. The difference
         // of matrices linear in p is exact up to rounding (1e-12).
         let s = eigen_sensitivities(&two(), &[1.0, 2.0, 0.0], &Default::default()).unwrap();
+        // A model without its own derivatives gets the differences (a positive step).
+        assert!(s.matrix_derivatives().iter().all(|d| d.step > 0.0));
         assert!((s.omega_squared(0) - 1.0).abs() < 1e-14);
         assert!((s.omega_squared(1) - 2.0).abs() < 1e-14);
         assert!((s.d_lambda(0, 0) - 1.0).abs() < 1e-12);

@@ -14,7 +14,10 @@ use faer::Mat;
 pub struct FitOptions {
     /// The Levenberg–Marquardt options.
     pub lm: LmOptions,
-    /// The difference options of the matrix derivatives (the Jacobian).
+    /// The difference options of the matrix derivatives (the Jacobian), for models without
+    /// exact derivatives ([`ParametricModel::matrix_derivatives`]; the
+    /// [`ExcavatorModel`](crate::sensitivity::ExcavatorModel) differentiates exactly and ignores
+    /// them).
     pub difference: DifferenceOptions,
 }
 
