@@ -91,7 +91,8 @@
 //!   puts it together.
 //! - [`sensitivity`]: eigenvalue and mode-shape sensitivities to named parameters
 //!   ([`eigen_sensitivities`](sensitivity::eigen_sensitivities),
-//!   [`ExcavatorModel`](sensitivity::ExcavatorModel)).
+//!   [`ExcavatorModel`](sensitivity::ExcavatorModel)) on exact matrix derivatives (dual
+//!   numbers, [`Dual`](sensitivity::Dual)).
 //! - [`updating`]: model updating by bounded Levenberg–Marquardt
 //!   ([`update_model`](updating::update_model)) against matrix entries and frequencies (MAC).
 //! - [`error`]: the [`Error`] type.

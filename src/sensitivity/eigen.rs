@@ -98,7 +98,9 @@ impl EigenSensitivity {
 }
 
 /// The sensitivities of every eigenvalue and mass-normalised mode shape of
-/// $K(p) v = \lambda M(p) v$ to every parameter of `model` at `p`.
+/// $K(p) v = \lambda M(p) v$ to every parameter of `model` at `p`, on the matrix derivatives
+/// of [`ParametricModel::matrix_derivatives`] (exact for the
+/// [`ExcavatorModel`](super::ExcavatorModel); `options` serve the difference default).
 ///
 /// # Errors
 /// The model's errors at `p` or at a difference step; the modal analysis's errors (M not

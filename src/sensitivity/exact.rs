@@ -26,18 +26,23 @@ pub(crate) fn exact_matrix_derivatives(
 ) -> Result<Vec<MatrixDerivative>> {
     let ex = model.excavator_at(p)?;
     let params = ex.params().clone();
-    let q = model.configuration_of(&ex)?;
-    let q: [f64; 6] = core::array::from_fn(|i| q[i]);
-    // The equilibrium and the factor of B_full there, when the configuration follows q*(p).
-    let moving = match model.configuration() {
-        Configuration::Locked => None,
+    // The configuration, and for one that follows q*(p) the factor of B_full at q*.
+    let (q, moving) = match model.configuration() {
+        Configuration::Locked => (ex.locked_q(), None),
         Configuration::Equilibrium | Configuration::EquilibriumOffset(_) => {
             let q_star = ex.static_equilibrium()?;
             let b = ex.rigidity_matrix(&q_star)?;
             let mut factor: Vec<f64> = (0..36).map(|i| b[(i % 6, i / 6)]).collect();
             cholesky_factor_in_place(&mut factor, 6, "full rigidity matrix at q*")?;
             let q_star: [f64; 6] = core::array::from_fn(|i| q_star[i]);
-            Some((q_star, factor))
+            let offset = match model.configuration() {
+                Configuration::EquilibriumOffset(dq) => *dq,
+                _ => [0.0; 6],
+            };
+            (
+                core::array::from_fn(|i| q_star[i] + offset[i]),
+                Some((q_star, factor)),
+            )
         }
     };
     let mut out = Vec::with_capacity(model.parameter_names().len());
