@@ -26,7 +26,12 @@
 //! ## Algorithms
 //! All quantities are spatial vectors at the world origin in world axes (see
 //! [`kinematics`](crate::kinematics) for the recursion of velocities and accelerations), which
-//! makes each algorithm a pair of short loops over the frames, parents first:
+//! makes each algorithm a pair of short loops, parents first. The loops run over *segments*, not
+//! frames: coordinate $k$'s segment is its frame and the fixed frames after it, which share one
+//! motion, so their bodies act as one
+//! ([`MultibodyChain::segment_body`], combined once
+//! when a [`SerialChain`](crate::chain::SerialChain) is built); bodies before the first
+//! coordinate never move and drop out. Below, "body $b$" is a segment:
 //! - [`mass_matrix`]: the composite-rigid-body algorithm. Body $b$ moves only with the
 //!   coordinates of frames $\le b$, so column $j$ of $A$ is the momentum of the composite body of
 //!   all frames $\ge j$ moving with joint $j$'s motion subspace $S_j$,
