@@ -58,7 +58,12 @@ pub(crate) fn crba(ws: &mut Workspace) {
 fn crba_kernel(n: usize, subspace: &[Motion], inertia: &[SpatialInertia], mass: &mut [f64]) {
     let mut composite = SpatialInertia::zero();
     for k in (0..n).rev() {
-        composite = composite.add(&inertia[k]);
+        // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
+        composite = if k + 1 == n {
+            inertia[k]
+        } else {
+            composite.add(&inertia[k])
+        };
         let f = composite.mul_motion(subspace[k]);
         for (j, s) in subspace[..=k].iter().enumerate() {
             let x = s.dot(f);

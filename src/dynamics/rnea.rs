@@ -94,9 +94,19 @@ fn rnea_kernel(
     let mut v = Motion::zero();
     let mut a = Motion::new(Vec3::zeros(), -gravity);
     for k in 0..n {
-        (v, a) = match qdd {
-            Some(x) => propagate(v, a, subspace[k], qd[k], x[k]),
-            None => propagate_bias(v, a, subspace[k], qd[k]),
+        (v, a) = if k == 0 {
+            // From rest: v = S q̇ and v × S q̇ = 0 exactly (equal products cancel).
+            let s = subspace[0];
+            let v = s.scale(qd[0]);
+            match qdd {
+                Some(x) => (v, a.add(s.scale(x[0]))),
+                None => (v, a),
+            }
+        } else {
+            match qdd {
+                Some(x) => propagate(v, a, subspace[k], qd[k], x[k]),
+                None => propagate_bias(v, a, subspace[k], qd[k]),
+            }
         };
         let si = &inertia[k];
         wrench[k] = if si.massless {

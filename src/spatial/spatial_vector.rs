@@ -7,7 +7,7 @@
 //! With everything at one fixed point, the joint motion subspaces need no lever-arm transforms and
 //! composite inertias are plain sums, which keeps the recursive algorithms short.
 
-use super::{Mat3, Transform, Vec3};
+use super::{Transform, Vec3};
 use crate::chain::RigidBody;
 
 /// A spatial motion vector (twist or spatial acceleration) at the world origin.
@@ -37,7 +37,8 @@ pub(crate) struct SpatialInertia {
     pub(crate) massless: bool,
     pub(crate) mass: f64,
     pub(crate) first_moment: Vec3,
-    pub(crate) inertia_origin: Mat3,
+    /// $I_O$, symmetric: `[xx, yy, zz, xy, xz, yz]`.
+    pub(crate) inertia_origin: [f64; 6],
 }
 
 impl Motion {
@@ -141,37 +142,28 @@ impl SpatialInertia {
         } else {
             r.mul_mat(&body.inertia)
         };
-        let mut i = Mat3::zeros();
-        for a in 0..3 {
-            for b in a..3 {
-                let v = ri.m[a][0] * r.m[b][0] + ri.m[a][1] * r.m[b][1] + ri.m[a][2] * r.m[b][2];
-                i.m[a][b] = v;
-                i.m[b][a] = v;
-            }
-        }
-        // Parallel-axis shift from the mass centre to the world origin.
+        // Upper triangle of (R I_c) Rᵀ, then the parallel-axis shift to the world origin.
+        let e = |a: usize, b: usize| {
+            ri.m[a][0] * r.m[b][0] + ri.m[a][1] * r.m[b][1] + ri.m[a][2] * r.m[b][2]
+        };
         let h = c.scale(m);
         let (hx, hy, hz) = (h.x, h.y, h.z);
         let (cx, cy, cz) = (c.x, c.y, c.z);
-        i.m[0][0] += hy * cy + hz * cz;
-        i.m[1][1] += hx * cx + hz * cz;
-        i.m[2][2] += hx * cx + hy * cy;
-        let (xy, xz, yz) = (hx * cy, hx * cz, hy * cz);
-        i.m[0][1] -= xy;
-        i.m[1][0] -= xy;
-        i.m[0][2] -= xz;
-        i.m[2][0] -= xz;
-        i.m[1][2] -= yz;
-        i.m[2][1] -= yz;
         SpatialInertia {
             massless: false,
             mass: m,
             first_moment: h,
-            inertia_origin: i,
+            inertia_origin: [
+                e(0, 0) + (hy * cy + hz * cz),
+                e(1, 1) + (hx * cx + hz * cz),
+                e(2, 2) + (hx * cx + hy * cy),
+                e(0, 1) - hx * cy,
+                e(0, 2) - hx * cz,
+                e(1, 2) - hy * cz,
+            ],
         }
     }
 
-    /// The sum of two inertias (a composite body).
     /// The inertia of nothing (massless: its wrenches vanish).
     #[inline]
     pub(crate) fn zero() -> Self {
@@ -181,21 +173,41 @@ impl SpatialInertia {
         }
     }
 
+    /// The sum of two inertias (a composite body).
     #[inline]
     pub(crate) fn add(&self, o: &Self) -> Self {
+        let (a, b) = (&self.inertia_origin, &o.inertia_origin);
         SpatialInertia {
             massless: self.massless && o.massless,
             mass: self.mass + o.mass,
             first_moment: self.first_moment + o.first_moment,
-            inertia_origin: self.inertia_origin + o.inertia_origin,
+            inertia_origin: [
+                a[0] + b[0],
+                a[1] + b[1],
+                a[2] + b[2],
+                a[3] + b[3],
+                a[4] + b[4],
+                a[5] + b[5],
+            ],
         }
+    }
+
+    /// $I_O \omega$.
+    #[inline]
+    fn rotational(&self, w: Vec3) -> Vec3 {
+        let [xx, yy, zz, xy, xz, yz] = self.inertia_origin;
+        Vec3::new(
+            xx * w.x + xy * w.y + xz * w.z,
+            xy * w.x + yy * w.y + yz * w.z,
+            xz * w.x + yz * w.y + zz * w.z,
+        )
     }
 
     /// The momentum $I V = (I_O \omega + h \times v,\ m v + \omega \times h)$.
     #[inline]
     pub(crate) fn mul_motion(&self, v: Motion) -> Wrench {
         Wrench::new(
-            self.inertia_origin.mul_vec(v.ang) + self.first_moment.cross(v.lin),
+            self.rotational(v.ang) + self.first_moment.cross(v.lin),
             v.lin.scale(self.mass) + v.ang.cross(self.first_moment),
         )
     }
@@ -204,7 +216,7 @@ impl SpatialInertia {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spatial::{rot_x, rot_z};
+    use crate::spatial::{rot_x, rot_z, Mat3};
 
     /// The kinetic energy ½ Vᵀ I V of a body equals ½ m |v_c|² + ½ ω·(R I_c Rᵀ) ω computed from
     /// the mass-centre velocity (König's theorem); both are O(1) quantities built from O(1)

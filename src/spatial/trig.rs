@@ -53,7 +53,7 @@ const C5: f64 = f64::from_bits(0x3e21_ee9e_bdb4_b1c4); // 2.08757232129817482790
 const C6: f64 = f64::from_bits(0xbda8_fae9_be88_38d4); // -1.13596475577881948265e-11
 
 /// `(sin x, cos x)`, each within one ulp of the exact value (see the module documentation).
-#[inline]
+#[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let t = x.abs();
     // NaN fails the comparison too and goes to the platform.
