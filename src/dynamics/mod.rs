@@ -40,7 +40,10 @@
 //!   Jacobians).
 //! - [`rnea`]: recursive Newton–Euler inverse dynamics $\tau = A\ddot q + c + g$. Gravity enters
 //!   as a base acceleration $-g$; each body's wrench is $W_b = I_b a_b + v_b \times^* I_b v_b$;
-//!   $\tau_j = S_j^\mathsf{T} \sum_{b \ge j} W_b$.
+//!   $\tau_j = S_j^\mathsf{T} \sum_{b \ge j} W_b$. Alone (`rnea`, `nonlinear_effects`) it forms
+//!   $W_b$ at the mass centre, $f = m\ddot c$ and $R(I_c\alpha_l + \omega_l \times I_c\omega_l) + c
+//!   \times f$ with body-frame $\omega_l, \alpha_l$, which needs no spatial inertia; inside
+//!   `forward_dynamics` it uses the spatial inertias formed for $A$.
 //! - [`nonlinear_effects`]: $c + g$ = `rnea` with $\ddot q = 0$ (exact, no differencing).
 //! - [`forward_dynamics`]: $A$ and $c + g$ as above, then a hand-written square-root-free
 //!   Cholesky factorization $A = L D L^\mathsf{T}$ ([`linalg`](crate::linalg)) on the
@@ -70,7 +73,7 @@ pub use rnea::rnea;
 
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Result};
-use crate::kinematics::{check_workspace, frame_step, joint_sin_cos, joint_subspace, Placement};
+use crate::kinematics::{check_workspace, forward_kinematics_unchecked};
 use crate::spatial::SpatialInertia;
 use crate::workspace::Workspace;
 
@@ -87,15 +90,27 @@ pub(crate) fn check_result(what: &'static str, values: &[f64]) -> Result<()> {
 }
 
 /// Checks the workspace and `q`, then runs forward kinematics and fills the motion subspaces
-/// and the world spatial inertias of all bodies.
+/// and the world spatial inertias of the segments.
 pub(crate) fn prepare<C: MultibodyChain + ?Sized>(
+    chain: &C,
+    ws: &mut Workspace,
+    q: &[f64],
+) -> Result<()> {
+    prepare_kinematics(chain, ws, q)?;
+    segment_inertias(chain, ws);
+    Ok(())
+}
+
+/// Checks the workspace and `q`, then runs forward kinematics (with the motion subspaces): all
+/// the Newton–Euler pass needs.
+pub(crate) fn prepare_kinematics<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &mut Workspace,
     q: &[f64],
 ) -> Result<()> {
     check_workspace(chain, ws)?;
     check_finite_slice("q", q, ws.dof)?;
-    prepare_unchecked(chain, ws, q);
+    forward_kinematics_unchecked(chain, ws, q);
     Ok(())
 }
 
@@ -108,39 +123,25 @@ pub(crate) fn prepare_unchecked<C: MultibodyChain + ?Sized>(
     ws: &mut Workspace,
     q: &[f64],
 ) {
-    joint_sin_cos(chain, ws, q);
-    let mut k = 0;
-    let mut placement = Placement::identity();
+    forward_kinematics_unchecked(chain, ws, q);
+    segment_inertias(chain, ws);
+}
+
+/// The world spatial inertia of each coordinate's segment (after forward kinematics); the
+/// bodies before the first coordinate never move and are left out.
+fn segment_inertias<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace) {
     let Workspace {
-        coordinate,
+        segment_frame,
         world_t_frame,
-        axis_world,
-        sin_cos,
-        subspace,
         inertia,
         ..
     } = ws;
-    for (i, ((t, a), c)) in world_t_frame
-        .iter_mut()
-        .zip(axis_world.iter_mut())
-        .zip(coordinate.iter())
-        .enumerate()
-    {
-        // Work on local copies: reading back what was just stored into the workspace stalls
-        // store forwarding.
-        let axis = frame_step(chain, i, &mut placement, q, sin_cos, &mut k);
-        let world_t_i = placement.to_transform();
-        if let Some(k) = *c {
-            subspace[k] = joint_subspace(chain.joint(i).kind, axis, world_t_i.translation);
-            // The bodies before the first coordinate never move and are left out.
-            let body = chain.segment_body(k);
-            inertia[k] = if body.is_massless() {
-                SpatialInertia::zero()
-            } else {
-                SpatialInertia::from_body(&body, &world_t_i)
-            };
-        }
-        *a = axis;
-        *t = world_t_i;
+    for (k, (si, &f)) in inertia.iter_mut().zip(segment_frame.iter()).enumerate() {
+        let body = chain.segment_body(k);
+        *si = if body.is_massless() {
+            SpatialInertia::zero()
+        } else {
+            SpatialInertia::from_body(&body, &world_t_frame[f])
+        };
     }
 }

@@ -1,7 +1,7 @@
 //! Nonlinear effects $c(q,\dot q) + g(q)$: Newton–Euler with $\ddot q = 0$.
 
-use super::rnea::rnea_pass;
-use super::{check_result, prepare};
+use super::rnea::{rnea_pass, Wrenches};
+use super::{check_result, prepare_kinematics};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Result};
 use crate::workspace::Workspace;
@@ -21,24 +21,16 @@ pub fn nonlinear_effects<C: MultibodyChain + ?Sized>(
     qd: &[f64],
 ) -> Result<()> {
     check_finite_slice("qd", qd, chain.dof())?;
-    prepare(chain, ws, q)?;
-    nonlinear_effects_prepared(chain, ws, qd);
+    prepare_kinematics(chain, ws, q)?;
+    rnea_pass(chain, ws, Wrenches::FromBodies, qd, None, None);
     check_result("nonlinear effects", &ws.bias)
 }
 
-/// `c + g` into `ws.bias` from the subspaces and inertias already in `ws`.
+/// `c + g` into `ws.bias` after [`prepare`](super::prepare) (kinematics and segment inertias).
 pub(crate) fn nonlinear_effects_prepared<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &mut Workspace,
     qd: &[f64],
 ) {
-    let g = chain.gravity();
-    let Workspace {
-        subspace,
-        inertia,
-        wrench,
-        bias,
-        ..
-    } = ws;
-    rnea_pass(subspace, inertia, wrench, qd, None, g, bias);
+    rnea_pass(chain, ws, Wrenches::FromInertias, qd, None, None);
 }

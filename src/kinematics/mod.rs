@@ -20,12 +20,10 @@ mod forward;
 mod hessian;
 mod point_motion;
 
-pub(crate) use acceleration::joint_subspace;
 pub use acceleration::{frame_angular_motion, point_acceleration_bias};
 pub(crate) use acceleration::{propagate, propagate_bias};
 pub(crate) use forward::{
-    add_projected_point_jacobian, check_workspace, forward_kinematics_unchecked, frame_step,
-    joint_sin_cos, Placement,
+    add_projected_point_jacobian, check_workspace, forward_kinematics_unchecked,
 };
 
 pub use forward::{
