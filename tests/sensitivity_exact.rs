@@ -296,3 +296,31 @@ fn exact_derivatives_reject_bad_parameters() {
         .unwrap_err();
     assert!(e.to_string().contains("arm_cylinder"), "{e}");
 }
+
+/// Every scalar of the parameter set (masses, mass centres, inertias with products, frame
+/// offsets, lengths, seat, supports, every cylinder field, bulk modulus, gravity), locked with
+/// the elastic stiffness and at q* with the full one: exact against the difference with the tolerance of `compare_with_differences`.
+/// Parameters that do not enter M and K (seat, bucket length, dampings) must give exact zeros.
+#[test]
+fn every_parameter_of_the_set_matches_the_differences() {
+    let base = ExcavatorParams::bth600();
+    let names = base.names();
+    let model = ExcavatorModel::new(base, Pose::paper(), &names)
+        .unwrap()
+        .with_configuration(Configuration::Locked);
+    compare_with_differences(&model, "every parameter, locked, elastic");
+    let model = model
+        .with_configuration(Configuration::Equilibrium)
+        .with_stiffness(StiffnessChoice::Full);
+    compare_with_differences(&model, "every parameter, q*, full");
+    let exact = model
+        .matrix_derivatives(&model.initial_values(), &Default::default())
+        .unwrap();
+    for (name, d) in names.iter().zip(&exact) {
+        let inert =
+            name.starts_with("seat") || name == "bucket_length" || name.ends_with("damping");
+        if inert {
+            assert!(max_abs(&d.dm) == 0.0 && max_abs(&d.dk) == 0.0, "{name}");
+        }
+    }
+}
