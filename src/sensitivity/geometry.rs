@@ -150,119 +150,117 @@ pub(crate) fn seeded<T: Seed>(
     tangent: &ExcavatorParams,
     pose: &crate::excavator::Pose,
 ) -> Result<ExcavatorGeometry<T>> {
-    {
-        let s = Source { value, tangent };
-        let offsets = frame_offsets(
-            s.point(|p| p.slew_bearing),
-            s.point(|p| p.boom_foot),
-            s.get(|p| p.boom_length),
-            s.get(|p| p.arm_length),
-            pose.slew,
-        );
-        let parts: [(usize, PartOf); 6] = [
-            (frames::UNDERCARRIAGE, |p| &p.undercarriage),
-            (frames::PLATFORM, |p| &p.platform),
-            (frames::BOOM, |p| &p.boom),
-            (frames::ARM, |p| &p.arm),
-            (frames::BUCKET, |p| &p.bucket),
-            (frames::BUCKET, |p| &p.payload),
-        ];
-        let bodies = parts
-            .iter()
-            .map(|&(frame, part)| {
-                let (v, t) = (part(value).rigid_body(), part(tangent).rigid_body());
-                let mut inertia = Mat3::zeros();
-                for r in 0..3 {
-                    for c in 0..3 {
-                        inertia.m[r][c] = T::seed(v.inertia.m[r][c], t.inertia.m[r][c]);
-                    }
+    let s = Source { value, tangent };
+    let offsets = frame_offsets(
+        s.point(|p| p.slew_bearing),
+        s.point(|p| p.boom_foot),
+        s.get(|p| p.boom_length),
+        s.get(|p| p.arm_length),
+        pose.slew,
+    );
+    let parts: [(usize, PartOf); 6] = [
+        (frames::UNDERCARRIAGE, |p| &p.undercarriage),
+        (frames::PLATFORM, |p| &p.platform),
+        (frames::BOOM, |p| &p.boom),
+        (frames::ARM, |p| &p.arm),
+        (frames::BUCKET, |p| &p.bucket),
+        (frames::BUCKET, |p| &p.payload),
+    ];
+    let bodies = parts
+        .iter()
+        .map(|&(frame, part)| {
+            let (v, t) = (part(value).rigid_body(), part(tangent).rigid_body());
+            let mut inertia = Mat3::zeros();
+            for r in 0..3 {
+                for c in 0..3 {
+                    inertia.m[r][c] = T::seed(v.inertia.m[r][c], t.inertia.m[r][c]);
                 }
-                Body {
-                    frame,
-                    mass: T::seed(v.mass, t.mass),
-                    com: Vec3::new(
-                        T::seed(v.com.x, t.com.x),
-                        T::seed(v.com.y, t.com.y),
-                        T::seed(v.com.z, t.com.z),
-                    ),
-                    inertia,
-                }
-            })
-            .collect();
-        let mut g = ExcavatorGeometry {
-            offsets,
-            joints: frame_joints(),
-            bodies,
-            gravity: s.get(|p| p.gravity),
-            supports: Vec::with_capacity(value.supports.len()),
-            cylinders: Vec::with_capacity(3),
-        };
-        let q0 = pose.locked_q().map(|x| T::from(x).expect("f64 fits"));
-        let id = |x: T| x;
-        let at_q0 = g.placements(&q0, &id);
-        let points: Vec<Vec3<T>> = (0..value.supports.len())
-            .map(|i| Vec3::from_array(s.point(|p| p.supports[i].position)))
-            .collect();
-        // Levelling (build.rs, `levelling_preloads`): the gravity generalized force on the base
-        // coordinates and the supports' height gradients, by forward differentiation along
-        // each base coordinate, then the same generic Newton solve.
-        let mut qg = [T::zero(); 3];
-        let mut grads = vec![[T::zero(); 3]; points.len()];
-        let dual = |x: T| Dual::constant(x);
-        for k in 0..3 {
-            let x = g.placements(&seeded_q(&q0, k), &dual);
-            for b in &g.bodies {
-                let c = x[b.frame].transform_point(lift_vec(b.com, &dual));
-                qg[k] = qg[k] + b.mass * g.gravity * c.z.eps;
             }
-            for (gi, pt) in grads.iter_mut().zip(&points) {
-                gi[k] = x[frames::UNDERCARRIAGE]
-                    .transform_point(lift_vec(*pt, &dual))
-                    .z
-                    .eps;
+            Body {
+                frame,
+                mass: T::seed(v.mass, t.mass),
+                com: Vec3::new(
+                    T::seed(v.com.x, t.com.x),
+                    T::seed(v.com.y, t.com.y),
+                    T::seed(v.com.z, t.com.z),
+                ),
+                inertia,
             }
+        })
+        .collect();
+    let mut g = ExcavatorGeometry {
+        offsets,
+        joints: frame_joints(),
+        bodies,
+        gravity: s.get(|p| p.gravity),
+        supports: Vec::with_capacity(value.supports.len()),
+        cylinders: Vec::with_capacity(3),
+    };
+    let q0 = pose.locked_q().map(|x| T::from(x).expect("f64 fits"));
+    let id = |x: T| x;
+    let at_q0 = g.placements(&q0, &id);
+    let points: Vec<Vec3<T>> = (0..value.supports.len())
+        .map(|i| Vec3::from_array(s.point(|p| p.supports[i].position)))
+        .collect();
+    // Levelling (build.rs, `levelling_preloads`): the gravity generalized force on the base
+    // coordinates and the supports' height gradients, by forward differentiation along
+    // each base coordinate, then the same generic Newton solve.
+    let mut qg = [T::zero(); 3];
+    let mut grads = vec![[T::zero(); 3]; points.len()];
+    let dual = |x: T| Dual::constant(x);
+    for k in 0..3 {
+        let x = g.placements(&seeded_q(&q0, k), &dual);
+        for b in &g.bodies {
+            let c = x[b.frame].transform_point(lift_vec(b.com, &dual));
+            qg[k] = qg[k] + b.mass * g.gravity * c.z.eps;
         }
-        let lambda = even_loads(&grads, qg).ok_or_else(|| tipping_error(value))?;
-        let loads = loads_from_multipliers(&grads, &lambda);
-        for (i, (pt, f)) in points.iter().zip(loads).enumerate() {
-            let k: T = s.get(|p| p.supports[i].stiffness);
-            let z = at_q0[frames::UNDERCARRIAGE].transform_point(*pt).z;
-            g.supports.push(Support {
-                point: *pt,
-                stiffness: k,
-                free_height: z - f / k,
-            });
+        for (gi, pt) in grads.iter_mut().zip(&points) {
+            gi[k] = x[frames::UNDERCARRIAGE]
+                .transform_point(lift_vec(*pt, &dual))
+                .z
+                .eps;
         }
-        for id in CylinderId::ALL {
-            let (frame_a, frame_b) = id.frames();
-            let pin_a = Vec3::from_array(s.point(|p| id.params(p).base_pin));
-            let pin_b = Vec3::from_array(s.point(|p| id.params(p).rod_pin));
-            let l = (at_q0[frame_b].transform_point(pin_b) - at_q0[frame_a].transform_point(pin_a))
-                .norm();
-            let (bore, rod, dead) = parallel_equivalent(
-                s.get(|p| id.params(p).bore),
-                s.get(|p| id.params(p).rod),
-                [
-                    s.get(|p| id.params(p).dead_volume_piston),
-                    s.get(|p| id.params(p).dead_volume_rod),
-                ],
-                s.get(|p| id.params(p).count),
-            );
-            let areas = cylinder_areas(bore, rod);
-            let lmin: T = s.get(|p| id.params(p).retracted_length);
-            let lmax = lmin + s.get(|p| id.params(p).stroke);
-            let volumes = chamber_volumes_at(areas, [lmin, lmax], dead, l);
-            g.cylinders.push(Cylinder {
-                frame_a,
-                pin_a,
-                frame_b,
-                pin_b,
-                stiffness: oil_spring_stiffness(s.get(|p| p.oil_bulk_modulus), areas, volumes),
-                free_length: l,
-            });
-        }
-        Ok(g)
     }
+    let lambda = even_loads(&grads, qg).ok_or_else(|| tipping_error(value))?;
+    let loads = loads_from_multipliers(&grads, &lambda);
+    for (i, (pt, f)) in points.iter().zip(loads).enumerate() {
+        let k: T = s.get(|p| p.supports[i].stiffness);
+        let z = at_q0[frames::UNDERCARRIAGE].transform_point(*pt).z;
+        g.supports.push(Support {
+            point: *pt,
+            stiffness: k,
+            free_height: z - f / k,
+        });
+    }
+    for id in CylinderId::ALL {
+        let (frame_a, frame_b) = id.frames();
+        let pin_a = Vec3::from_array(s.point(|p| id.params(p).base_pin));
+        let pin_b = Vec3::from_array(s.point(|p| id.params(p).rod_pin));
+        let l =
+            (at_q0[frame_b].transform_point(pin_b) - at_q0[frame_a].transform_point(pin_a)).norm();
+        let (bore, rod, dead) = parallel_equivalent(
+            s.get(|p| id.params(p).bore),
+            s.get(|p| id.params(p).rod),
+            [
+                s.get(|p| id.params(p).dead_volume_piston),
+                s.get(|p| id.params(p).dead_volume_rod),
+            ],
+            s.get(|p| id.params(p).count),
+        );
+        let areas = cylinder_areas(bore, rod);
+        let lmin: T = s.get(|p| id.params(p).retracted_length);
+        let lmax = lmin + s.get(|p| id.params(p).stroke);
+        let volumes = chamber_volumes_at(areas, [lmin, lmax], dead, l);
+        g.cylinders.push(Cylinder {
+            frame_a,
+            pin_a,
+            frame_b,
+            pin_b,
+            stiffness: oil_spring_stiffness(s.get(|p| p.oil_bulk_modulus), areas, volumes),
+            free_length: l,
+        });
+    }
+    Ok(g)
 }
 
 impl<T: Float> ExcavatorGeometry<T> {
