@@ -1,7 +1,7 @@
 //! Forward kinematics and point Jacobians.
 
 use super::acceleration::joint_subspace;
-use crate::chain::{JointKind, MultibodyChain};
+use crate::chain::{Joint, JointKind, MultibodyChain};
 use crate::error::{check_finite_slice, Error, Result};
 use crate::spatial::{rot_axis_sin_cos, sin_cos, Mat3, Transform, Vec3};
 use crate::workspace::Workspace;
@@ -19,11 +19,28 @@ pub fn frame_transforms<T: Float, C: MultibodyChain + ?Sized>(
     q: &[T],
     out: &mut [Transform<T>],
 ) {
+    let n = out.len().min(chain.n_frames());
+    chain_placements(
+        |i| chain.joint(i),
+        |i| chain.parent_t_joint(i).cast::<T>(),
+        q,
+        &mut out[..n],
+    );
+}
+
+/// The recursion of [`frame_transforms`] on any description of the frames: frame `i` has joint
+/// `joint(i)` placed at `offset(i)` in its parent; writes `out.len()` placements.
+pub(crate) fn chain_placements<'a, T: Float>(
+    joint: impl Fn(usize) -> &'a Joint,
+    offset: impl Fn(usize) -> Transform<T>,
+    q: &[T],
+    out: &mut [Transform<T>],
+) {
     let mut k = 0;
     let mut world_t_parent = Transform::<T>::identity();
-    for (i, slot) in out.iter_mut().enumerate().take(chain.n_frames()) {
-        let joint = chain.joint(i);
-        let before = world_t_parent.compose(&chain.parent_t_joint(i).cast::<T>());
+    for (i, slot) in out.iter_mut().enumerate() {
+        let joint = joint(i);
+        let before = world_t_parent.compose(&offset(i));
         let world_t_i = if joint.is_moving() {
             let m = joint.motion(q[k]);
             k += 1;

@@ -10,6 +10,7 @@ use crate::excavator::{
     even_loads, frame_joints, frame_offsets, frames, loads_from_multipliers, parallel_equivalent,
     tipping_error, CylinderId, Excavator, ExcavatorParams,
 };
+use crate::kinematics::chain_placements;
 use crate::spatial::{Mat3, Transform, Vec3};
 use crate::system::StiffnessChoice;
 use faer::Mat;
@@ -269,20 +270,15 @@ impl<T: Float> ExcavatorGeometry<T> {
     /// [`frame_transforms`](crate::kinematics::frame_transforms).
     fn placements<V: Float>(&self, q: &[V; 6], lift: &impl Fn(T) -> V) -> [Transform<V>; 7] {
         let mut out = [Transform::<V>::identity(); 7];
-        let mut world = Transform::<V>::identity();
-        let mut k = 0;
-        for (i, slot) in out.iter_mut().enumerate() {
-            let o = &self.offsets[i];
-            world = world.compose(&Transform::new(
-                lift_mat(&o.rotation, lift),
-                lift_vec(o.translation, lift),
-            ));
-            if self.joints[i].is_moving() {
-                world = world.compose(&self.joints[i].motion(q[k]));
-                k += 1;
-            }
-            *slot = world;
-        }
+        chain_placements(
+            |i| &self.joints[i],
+            |i| {
+                let o = &self.offsets[i];
+                Transform::new(lift_mat(&o.rotation, lift), lift_vec(o.translation, lift))
+            },
+            q,
+            &mut out,
+        );
         out
     }
 
