@@ -2,7 +2,8 @@
 //! reliably on a loaded machine, unlike wall-clock timers).
 //!
 //! Usage: `perf_probe OP N` with `OP` one of `fk`, `mass`, `nle`, `fd` (the excavator-shaped
-//! test chain), `exacc` (`Excavator::acceleration` of the BTH-600), `rk4` (one RK4 step of the
+//! test chain), `exacc` (`Excavator::acceleration` of the BTH-600), `exbare` (the same call on
+//! the BTH-600's chain without its force elements: `exacc − exbare` is the elements' share), `rk4` (one RK4 step of the
 //! BTH-600 at 5 µs), `papers_run` (0.1 s at 5 µs = 20 000 RK4 steps) or `dopri5` (0.1 s at rtol
 //! 1e-8, atol 1e-10). Instructions per call are the difference of two runs divided by the
 //! difference of their `N`, which cancels the setup:
@@ -19,6 +20,7 @@ use excavator_dynamics::ode::{
     integrate, Dopri5, Dopri5Options, IntegrateOptions, OdeSystem, Output, Rk4, Stepper,
 };
 use excavator_dynamics::prelude::*;
+use excavator_dynamics::system::MechanicalSystem;
 use excavator_dynamics::{dynamics, kinematics, test_models, Workspace};
 use std::hint::black_box;
 
@@ -28,7 +30,7 @@ const TAU: [f64; 6] = [1.2e5, 3.0e3, -2.0e3, 4.0e4, 1.5e4, 2.0e3];
 
 fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: perf_probe fk|mass|nle|fd|exacc|rk4|papers_run|dopri5 N";
+    let usage = "usage: perf_probe fk|mass|nle|fd|exacc|exbare|rk4|papers_run|dopri5 N";
     let (op, n) = match args.as_slice() {
         [_, op, n] => (op.as_str(), n.parse::<usize>()?),
         _ => return Err(usage.into()),
@@ -58,6 +60,13 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
         "exacc" => (0..n).try_for_each(|_| {
             ex.acceleration(&mut sws, 0.0, black_box(&x0[..6]), &qd_ex, &mut qdd)
         })?,
+        "exbare" => {
+            let bare = MechanicalSystem::new(ex.chain().clone());
+            let mut bws = bare.workspace();
+            (0..n).try_for_each(|_| {
+                bare.acceleration(&mut bws, 0.0, black_box(&x0[..6]), &qd_ex, &mut qdd)
+            })?
+        }
         "rk4" => {
             let mut rk = Rk4::new(12);
             rk.initialize(&mut ode, 0.0, &x0, 1.0, Some(5e-6))?;

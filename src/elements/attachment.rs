@@ -55,7 +55,7 @@ impl Attachment {
     }
 
     /// World position after forward kinematics.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn position(&self, ws: &Workspace) -> Vec3 {
         match self.frame {
             Some(f) => point_position(ws, f, self.point),
@@ -63,18 +63,20 @@ impl Attachment {
         }
     }
 
-    /// `out[k] += dir · ∂p/∂q_k` for the point at world position `p` (from
-    /// [`position`](Self::position)); nothing for the ground.
-    #[inline]
+    /// `add(k, dir · ∂p/∂q_k)` for the point at world position `p` (from
+    /// [`position`](Self::position)), for the coordinates of the joints from frame `first` to the
+    /// point's own frame (`first = 0`: the whole Jacobian row); nothing for the ground.
+    #[inline(always)]
     pub(crate) fn add_projected_jacobian(
         &self,
         ws: &Workspace,
+        first: usize,
         p: Vec3,
         dir: Vec3,
-        out: &mut [f64],
+        add: impl FnMut(usize, f64),
     ) {
         if let Some(f) = self.frame {
-            add_projected_point_jacobian(ws, f, p, dir, out);
+            add_projected_point_jacobian(ws, first..=f, p, dir, add);
         }
     }
 

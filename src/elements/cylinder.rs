@@ -1,6 +1,6 @@
 //! [`HydraulicCylinder`]: a locked hydraulic cylinder, an oil spring between two pins.
 
-use super::measure::{distance, SpringLaw};
+use super::measure::{distance, Measured, Need, SpringLaw};
 use super::{Attachment, ElementScratch};
 use crate::chain::MultibodyChain;
 use crate::error::{check_non_negative, check_positive, Error, Result};
@@ -263,23 +263,31 @@ impl HydraulicCylinder {
     }
 
     /// Pin distance (gradient/Hessian into `sc`), checked against the stroke.
+    #[inline(always)]
     pub(crate) fn measure<C: MultibodyChain + ?Sized>(
         &self,
         chain: &C,
         ws: &Workspace,
         sc: &mut ElementScratch,
-        hessian: bool,
-    ) -> Result<f64> {
-        let l = distance(&self.name, chain, ws, &self.a, &self.b, sc, hessian)?;
-        let (lo, hi) = (self.spec.min_length(), self.spec.max_length());
+        need: Need<'_>,
+    ) -> Result<Measured> {
+        let m = distance(&self.name, chain, ws, &self.a, &self.b, sc, need)?;
+        let (l, lo, hi) = (m.value, self.spec.min_length(), self.spec.max_length());
         if !(l >= lo && l <= hi) {
-            return Err(Error::Unreachable {
-                element: self.name.clone(),
-                length: l,
-                min: lo,
-                max: hi,
-            });
+            return Err(self.out_of_stroke(l));
         }
-        Ok(l)
+        Ok(m)
+    }
+
+    /// The error of a pin distance `l` outside the stroke (cold path).
+    #[cold]
+    #[inline(never)]
+    fn out_of_stroke(&self, l: f64) -> Error {
+        Error::Unreachable {
+            element: self.name.clone(),
+            length: l,
+            min: self.spec.min_length(),
+            max: self.spec.max_length(),
+        }
     }
 }

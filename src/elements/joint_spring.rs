@@ -1,6 +1,6 @@
 //! [`JointSpring`]: a spring-damper acting directly on one coordinate.
 
-use super::measure::{coordinate, SpringLaw};
+use super::measure::{coordinate, Measured, Need, SpringLaw};
 use super::ElementScratch;
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite, check_non_negative, Error, Result};
@@ -86,7 +86,8 @@ impl JointSpring {
         Ok(())
     }
 
-    pub(crate) fn measure(&self, q: &[f64], sc: &mut ElementScratch, hessian: bool) -> f64 {
-        coordinate(q, self.coordinate, sc, hessian)
+    #[inline(always)]
+    pub(crate) fn measure(&self, q: &[f64], sc: &mut ElementScratch, need: Need<'_>) -> Measured {
+        coordinate(q, self.coordinate, sc, need)
     }
 }

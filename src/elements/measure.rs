@@ -16,6 +16,20 @@
 //! $$ \frac{\partial l}{\partial q_i} = u \cdot J_{d,i},\qquad
 //!    \frac{\partial^2 l}{\partial q_i \partial q_j} =
 //!    \frac{J_{d,i}\cdot J_{d,j} - (u\cdot J_{d,i})(u \cdot J_{d,j})}{l} + u \cdot H_{d,ij}. $$
+//!
+//! **Which coordinates a measure depends on.** The height of a point of frame $f$ depends only
+//! on the coordinates of the joints of frames $0..=f$, and a coordinate spring only on its own
+//! coordinate. The distance of a point of frame $a$ and a point of frame $b \ge a$ depends only
+//! on the relative placement of the two frames, that is on the coordinates of the joints of
+//! frames $a+1..=b$ (all of them for a ground point, "frame $-1$"): a joint upstream of both
+//! moves the two points rigidly together and leaves $l$ unchanged for every $q$. So $\nabla l$
+//! and $\nabla^2 l$ vanish *identically* on the rows and columns of the common-ancestor
+//! coordinates (to first order: $u \cdot (\omega_k \times d) = 0$ since $d = l u$), and for the
+//! others the shallower point does not move, $\partial l / \partial q_k = u \cdot J_{b,k}$. The
+//! elements therefore evaluate gradient, Hessian, force and damping only on that contiguous range
+//! of coordinates (coordinates are numbered in frame order): the force of a cylinder between
+//! adjacent bodies touches one coordinate instead of all of them, and the exact zeros are not
+//! left to the rounding of $u \cdot J_b - u \cdot J_a$.
 
 use super::{Attachment, ElementScratch};
 use crate::chain::MultibodyChain;
@@ -23,10 +37,71 @@ use crate::error::{Error, Result};
 use crate::spatial::Vec3;
 use crate::workspace::Workspace;
 
-/// Distance of two attachment points into `s.grad` (and `s.hess` if `hessian`).
+/// What a measure evaluation computes beyond the value and the gradient (which it always
+/// writes into `ElementScratch::grad` on `ElementScratch::coords`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Need<'a> {
+    /// Value and gradient only.
+    Gradient,
+    /// Also the rate $\dot s = \nabla s \cdot \dot q$ for these velocities $\dot q$, in the
+    /// same pass as the gradient.
+    Rate(&'a [f64]),
+    /// Also the Hessian into `ElementScratch::hess` (on `coords × coords`).
+    Hessian,
+}
+
+/// A measure's value $s$ and, for [`Need::Rate`], its rate $\dot s$ (else 0).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Measured {
+    pub(crate) value: f64,
+    pub(crate) rate: f64,
+}
+
+/// `s.grad[k] = dir · ∂p/∂q_k` for the coordinates of the joints from frame `first` to the frame
+/// of `at` (its world position `p`), which become `s.coords`; returns $\sum_k$ `s.grad[k] qd[k]`
+/// for [`Need::Rate`] (else 0).
+#[inline(always)]
+fn projected_row(
+    ws: &Workspace,
+    at: &Attachment,
+    first: usize,
+    p: Vec3,
+    dir: Vec3,
+    need: Need<'_>,
+    s: &mut ElementScratch,
+) -> f64 {
+    let grad = &mut s.grad;
+    let (mut lo, mut hi) = (usize::MAX, 0);
+    let mut rate = 0.0;
+    at.add_projected_jacobian(ws, first, p, dir, |k, v| {
+        grad[k] = v;
+        if let Need::Rate(qd) = need {
+            rate += v * qd[k];
+        }
+        lo = lo.min(k);
+        hi = k + 1;
+    });
+    s.coords = lo.min(hi)..hi;
+    rate
+}
+
+/// The error of two coinciding attachment points (cold path: the name is formatted only here).
+#[cold]
+#[inline(never)]
+fn coinciding(name: &str, l: f64) -> Error {
+    Error::invalid(
+        format!("{name}.length"),
+        l,
+        "the two attachment points coincide: the line of action is undefined",
+    )
+}
+
+/// Distance of two attachment points, its gradient into `s.grad` (and what `need` asks), on the
+/// coordinates between their frames (see the [module documentation](self)).
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] if the points coincide (the direction is undefined).
+#[inline(always)]
 pub(crate) fn distance<C: MultibodyChain + ?Sized>(
     name: &str,
     chain: &C,
@@ -34,81 +109,103 @@ pub(crate) fn distance<C: MultibodyChain + ?Sized>(
     a: &Attachment,
     b: &Attachment,
     s: &mut ElementScratch,
-    hessian: bool,
-) -> Result<f64> {
-    let n = s.dof;
+    need: Need<'_>,
+) -> Result<Measured> {
     let pa = a.position(ws);
     let pb = b.position(ws);
     let d = pb - pa;
     let l = d.norm();
     let scale = 1.0 + pa.norm() + pb.norm();
     if l.is_nan() || l <= 1e-12 * scale {
-        return Err(Error::invalid(
-            format!("{name}.length"),
-            l,
-            "the two attachment points coincide: the line of action is undefined",
-        ));
+        return Err(coinciding(name, l));
     }
-    // ∇l = uᵀ (J_b − J_a): two projected rows, no 3×n Jacobians.
+    // ∇l = uᵀ (J_b − J_a), nonzero only after the common ancestor, where the shallower point
+    // (the ground sorts first: `None < Some`) does not move: one projected row of the deeper one.
     let u = d.scale(1.0 / l);
-    s.grad.fill(0.0);
-    b.add_projected_jacobian(ws, pb, u, &mut s.grad);
-    a.add_projected_jacobian(ws, pa, -u, &mut s.grad);
-    if hessian {
-        // J_d = J_b − J_a (into `jac_a`) for the first term of ∇²l.
-        a.jacobian(chain, ws, &mut s.jac_a);
-        b.jacobian(chain, ws, &mut s.jac_b);
-        for k in 0..n {
-            s.jac_a[k] = s.jac_b[k] - s.jac_a[k];
-        }
-        a.hessian(chain, ws, &mut s.hess_a);
-        b.hessian(chain, ws, &mut s.hess_b);
-        let inv_l = 1.0 / l;
-        for i in 0..n {
-            for j in 0..=i {
-                let hd = s.hess_b[i * n + j] - s.hess_a[i * n + j];
-                let v = (s.jac_a[i].dot(s.jac_a[j]) - s.grad[i] * s.grad[j]) * inv_l + u.dot(hd);
-                s.hess[i * n + j] = v;
-                s.hess[j * n + i] = v;
-            }
-        }
+    let rate = if b.frame >= a.frame {
+        projected_row(ws, b, a.frame.map_or(0, |f| f + 1), pb, u, need, s)
+    } else {
+        projected_row(ws, a, b.frame.map_or(0, |f| f + 1), pa, -u, need, s)
+    };
+    if let Need::Hessian = need {
+        distance_hessian(chain, ws, a, b, u, l, s);
     }
-    Ok(l)
+    Ok(Measured { value: l, rate })
 }
 
-/// World height `z` (positive down) of a point of a frame into `s.grad` (and `s.hess`).
+/// `s.hess` on `s.coords × s.coords` for [`distance`] (after its gradient).
+fn distance_hessian<C: MultibodyChain + ?Sized>(
+    chain: &C,
+    ws: &Workspace,
+    a: &Attachment,
+    b: &Attachment,
+    u: Vec3,
+    l: f64,
+    s: &mut ElementScratch,
+) {
+    let n = s.dof;
+    // J_d = J_b − J_a (into `jac_a`) for the first term of ∇²l.
+    a.jacobian(chain, ws, &mut s.jac_a);
+    b.jacobian(chain, ws, &mut s.jac_b);
+    for k in s.coords.clone() {
+        s.jac_a[k] = s.jac_b[k] - s.jac_a[k];
+    }
+    a.hessian(chain, ws, &mut s.hess_a);
+    b.hessian(chain, ws, &mut s.hess_b);
+    let inv_l = 1.0 / l;
+    for i in s.coords.clone() {
+        for j in s.coords.start..=i {
+            let hd = s.hess_b[i * n + j] - s.hess_a[i * n + j];
+            let v = (s.jac_a[i].dot(s.jac_a[j]) - s.grad[i] * s.grad[j]) * inv_l + u.dot(hd);
+            s.hess[i * n + j] = v;
+            s.hess[j * n + i] = v;
+        }
+    }
+}
+
+/// World height `z` (positive down) of a point of a frame, its gradient into `s.grad` (and what
+/// `need` asks), on the coordinates of its frame and those upstream.
+#[inline(always)]
 pub(crate) fn height<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &Workspace,
     a: &Attachment,
     s: &mut ElementScratch,
-    hessian: bool,
-) -> f64 {
+    need: Need<'_>,
+) -> Measured {
     // ∇z = the vertical row of the point Jacobian, projected without forming the other rows.
     let p = a.position(ws);
-    s.grad.fill(0.0);
-    a.add_projected_jacobian(ws, p, Vec3::unit_z(), &mut s.grad);
-    if hessian {
+    let rate = projected_row(ws, a, 0, p, Vec3::unit_z(), need, s);
+    if let Need::Hessian = need {
+        let n = s.dof;
         a.hessian(chain, ws, &mut s.hess_a);
-        for (h, v) in s.hess.iter_mut().zip(&s.hess_a) {
-            *h = v.z;
+        for i in s.coords.clone() {
+            for j in s.coords.clone() {
+                s.hess[i * n + j] = s.hess_a[i * n + j].z;
+            }
         }
     }
-    p.z
+    Measured { value: p.z, rate }
 }
 
 /// Coordinate `k` itself: gradient $e_k$, Hessian zero.
-pub(crate) fn coordinate(q: &[f64], k: usize, s: &mut ElementScratch, hessian: bool) -> f64 {
-    s.grad.fill(0.0);
+#[inline(always)]
+pub(crate) fn coordinate(q: &[f64], k: usize, s: &mut ElementScratch, need: Need<'_>) -> Measured {
     s.grad[k] = 1.0;
-    if hessian {
-        s.hess.fill(0.0);
-    }
-    q[k]
+    s.coords = k..k + 1;
+    let rate = match need {
+        Need::Rate(qd) => qd[k],
+        Need::Gradient => 0.0,
+        Need::Hessian => {
+            s.hess[k * s.dof + k] = 0.0;
+            0.0
+        }
+    };
+    Measured { value: q[k], rate }
 }
 
 /// A linear spring-damper on a scalar measure: $V = \tfrac12 k (s - s_0)^2$, damping force
-/// $-c\,\dot s$.
+/// $-c\,\dot s$. Every method reads the measure's gradient (and Hessian) on `sc.coords` only.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SpringLaw {
     pub(crate) stiffness: f64,
@@ -124,7 +221,8 @@ impl SpringLaw {
     /// `grad += k (s − s0) ∇s`.
     pub(crate) fn add_gradient(&self, s: f64, sc: &ElementScratch, grad: &mut [f64]) {
         let f = self.stiffness * (s - self.free);
-        for (g, ds) in grad.iter_mut().zip(&sc.grad) {
+        let r = sc.coords.clone();
+        for (g, ds) in grad[r.clone()].iter_mut().zip(&sc.grad[r]) {
             *g += f * ds;
         }
     }
@@ -133,8 +231,8 @@ impl SpringLaw {
     pub(crate) fn add_stiffness(&self, s: f64, sc: &ElementScratch, b: &mut [f64]) {
         let n = sc.dof;
         let f = self.stiffness * (s - self.free);
-        for j in 0..n {
-            for i in 0..n {
+        for j in sc.coords.clone() {
+            for i in sc.coords.clone() {
                 b[i + j * n] += self.stiffness * sc.grad[i] * sc.grad[j] + f * sc.hess[i + j * n];
             }
         }
@@ -146,18 +244,20 @@ impl SpringLaw {
             return;
         }
         let n = sc.dof;
-        for j in 0..n {
-            for i in 0..n {
+        for j in sc.coords.clone() {
+            for i in sc.coords.clone() {
                 c[i + j * n] += self.damping * sc.grad[i] * sc.grad[j];
             }
         }
     }
 
-    /// `f −= (k (s − s0) + c ṡ) ∇s`: the elastic and damping generalized force.
-    pub(crate) fn add_forces(&self, s: f64, sc: &ElementScratch, qd: &[f64], f: &mut [f64]) {
-        let sdot: f64 = sc.grad.iter().zip(qd).map(|(g, v)| g * v).sum();
-        let mag = self.stiffness * (s - self.free) + self.damping * sdot;
-        for (fi, ds) in f.iter_mut().zip(&sc.grad) {
+    /// `f −= (k (s − s0) + c ṡ) ∇s`: the elastic and damping generalized force, for a measure
+    /// evaluated with [`Need::Rate`].
+    #[inline(always)]
+    pub(crate) fn add_forces(&self, m: Measured, sc: &ElementScratch, f: &mut [f64]) {
+        let mag = self.stiffness * (m.value - self.free) + self.damping * m.rate;
+        let r = sc.coords.clone();
+        for (fi, ds) in f[r.clone()].iter_mut().zip(&sc.grad[r]) {
             *fi -= mag * ds;
         }
     }

@@ -51,7 +51,7 @@ pub use support::SupportSpring;
 use crate::chain::MultibodyChain;
 use crate::error::Result;
 use crate::workspace::Workspace;
-use measure::SpringLaw;
+use measure::{Measured, Need, SpringLaw};
 
 /// One force element (see the [module documentation](self)).
 #[derive(Debug, Clone)]
@@ -111,21 +111,22 @@ impl Element {
         }
     }
 
-    /// The spring law and its measure's value (gradient, and Hessian if asked, into `sc`);
-    /// `None` for a point force.
+    /// The spring law and its measure (gradient, and what `need` asks, into `sc`); `None` for a
+    /// point force.
+    #[inline(always)]
     fn measure<C: MultibodyChain + ?Sized>(
         &self,
         chain: &C,
         ws: &Workspace,
         q: &[f64],
         sc: &mut ElementScratch,
-        hessian: bool,
-    ) -> Result<Option<(f64, SpringLaw)>> {
+        need: Need<'_>,
+    ) -> Result<Option<(Measured, &SpringLaw)>> {
         Ok(match self {
-            Element::PointSpring(e) => Some((e.measure(chain, ws, sc, hessian)?, *e.law())),
-            Element::Support(e) => Some((e.measure(chain, ws, sc, hessian), *e.law())),
-            Element::JointSpring(e) => Some((e.measure(q, sc, hessian), *e.law())),
-            Element::Cylinder(e) => Some((e.measure(chain, ws, sc, hessian)?, *e.law())),
+            Element::PointSpring(e) => Some((e.measure(chain, ws, sc, need)?, e.law())),
+            Element::Support(e) => Some((e.measure(chain, ws, sc, need), e.law())),
+            Element::JointSpring(e) => Some((e.measure(q, sc, need), e.law())),
+            Element::Cylinder(e) => Some((e.measure(chain, ws, sc, need)?, e.law())),
             Element::PointForce(_) => None,
         })
     }
@@ -141,8 +142,8 @@ impl Element {
         q: &[f64],
         sc: &mut ElementScratch,
     ) -> Result<f64> {
-        Ok(match self.measure(chain, ws, q, sc, false)? {
-            Some((s, law)) => law.potential(s),
+        Ok(match self.measure(chain, ws, q, sc, Need::Gradient)? {
+            Some((m, law)) => law.potential(m.value),
             None => 0.0,
         })
     }
@@ -159,8 +160,8 @@ impl Element {
         sc: &mut ElementScratch,
         grad: &mut [f64],
     ) -> Result<()> {
-        if let Some((s, law)) = self.measure(chain, ws, q, sc, false)? {
-            law.add_gradient(s, sc, grad);
+        if let Some((m, law)) = self.measure(chain, ws, q, sc, Need::Gradient)? {
+            law.add_gradient(m.value, sc, grad);
         }
         Ok(())
     }
@@ -177,8 +178,8 @@ impl Element {
         sc: &mut ElementScratch,
         b: &mut [f64],
     ) -> Result<()> {
-        if let Some((s, law)) = self.measure(chain, ws, q, sc, true)? {
-            law.add_stiffness(s, sc, b);
+        if let Some((m, law)) = self.measure(chain, ws, q, sc, Need::Hessian)? {
+            law.add_stiffness(m.value, sc, b);
         }
         Ok(())
     }
@@ -195,7 +196,7 @@ impl Element {
         sc: &mut ElementScratch,
         c: &mut [f64],
     ) -> Result<()> {
-        if let Some((_, law)) = self.measure(chain, ws, q, sc, false)? {
+        if let Some((_, law)) = self.measure(chain, ws, q, sc, Need::Gradient)? {
             law.add_damping(sc, c);
         }
         Ok(())
@@ -227,6 +228,7 @@ impl Element {
     /// # Errors
     /// As [`potential`](Self::potential) and [`add_generalized_force`](Self::add_generalized_force).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub fn add_forces<C: MultibodyChain + ?Sized>(
         &self,
         chain: &C,
@@ -237,8 +239,8 @@ impl Element {
         sc: &mut ElementScratch,
         f: &mut [f64],
     ) -> Result<()> {
-        match self.measure(chain, ws, q, sc, false)? {
-            Some((s, law)) => law.add_forces(s, sc, qd, f),
+        match self.measure(chain, ws, q, sc, Need::Rate(qd))? {
+            Some((m, law)) => law.add_forces(m, sc, f),
             None => self.add_generalized_force(chain, ws, t, sc, f)?,
         }
         Ok(())

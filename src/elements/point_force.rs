@@ -119,7 +119,8 @@ impl PointForce {
             ));
         }
         let p = self.at.position(ws);
-        self.at.add_projected_jacobian(ws, p, f, d);
+        self.at
+            .add_projected_jacobian(ws, 0, p, f, |k, v| d[k] += v);
         Ok(())
     }
 }

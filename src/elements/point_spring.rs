@@ -1,6 +1,6 @@
 //! [`PointSpring`]: a linear spring-damper between two points.
 
-use super::measure::{distance, SpringLaw};
+use super::measure::{distance, Measured, Need, SpringLaw};
 use super::{Attachment, ElementScratch};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite, check_non_negative, Result};
@@ -94,13 +94,14 @@ impl PointSpring {
         self.b.check(&format!("{}.b", self.name), chain)
     }
 
+    #[inline(always)]
     pub(crate) fn measure<C: MultibodyChain + ?Sized>(
         &self,
         chain: &C,
         ws: &Workspace,
         sc: &mut ElementScratch,
-        hessian: bool,
-    ) -> Result<f64> {
-        distance(&self.name, chain, ws, &self.a, &self.b, sc, hessian)
+        need: Need<'_>,
+    ) -> Result<Measured> {
+        distance(&self.name, chain, ws, &self.a, &self.b, sc, need)
     }
 }

@@ -1,6 +1,7 @@
 //! [`ElementScratch`]: the buffers the force elements write while they evaluate.
 
 use crate::spatial::Vec3;
+use core::ops::Range;
 
 /// Scratch buffers of the force elements, sized once for a chain's `dof` and reused by every
 /// element call (nothing is allocated per call). Create one with [`ElementScratch::new`]; a
@@ -16,9 +17,13 @@ pub struct ElementScratch {
     pub(crate) hess_a: Vec<Vec3>,
     /// Hessian of the second attachment point, `dof × dof`.
     pub(crate) hess_b: Vec<Vec3>,
-    /// Gradient of the element's scalar measure (length, height, coordinate).
+    /// The coordinates the element's scalar measure depends on (contiguous: coordinates are
+    /// numbered in frame order). Its gradient and Hessian vanish identically outside them, so
+    /// only `grad[coords]` and the `coords × coords` block of `hess` are written and read.
+    pub(crate) coords: Range<usize>,
+    /// Gradient of the element's scalar measure (length, height, coordinate), on `coords`.
     pub(crate) grad: Vec<f64>,
-    /// Hessian of the element's scalar measure, `dof × dof`.
+    /// Hessian of the element's scalar measure, `dof × dof`, on `coords × coords`.
     pub(crate) hess: Vec<f64>,
 }
 
@@ -27,6 +32,7 @@ impl ElementScratch {
     pub fn new(dof: usize) -> Self {
         ElementScratch {
             dof,
+            coords: 0..0,
             jac_a: vec![Vec3::zeros(); dof],
             jac_b: vec![Vec3::zeros(); dof],
             hess_a: vec![Vec3::zeros(); dof * dof],

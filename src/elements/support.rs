@@ -1,6 +1,6 @@
 //! [`SupportSpring`]: a tyre or outrigger, a vertical spring-damper to the ground.
 
-use super::measure::{height, SpringLaw};
+use super::measure::{height, Measured, Need, SpringLaw};
 use super::{Attachment, ElementScratch};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite, check_non_negative, Result};
@@ -93,13 +93,14 @@ impl SupportSpring {
         self.at.check(&self.name, chain)
     }
 
+    #[inline(always)]
     pub(crate) fn measure<C: MultibodyChain + ?Sized>(
         &self,
         chain: &C,
         ws: &Workspace,
         sc: &mut ElementScratch,
-        hessian: bool,
-    ) -> f64 {
-        height(chain, ws, &self.at, sc, hessian)
+        need: Need<'_>,
+    ) -> Measured {
+        height(chain, ws, &self.at, sc, need)
     }
 }

@@ -287,7 +287,8 @@ pub fn point_jacobian<C: MultibodyChain + ?Sized>(
     p
 }
 
-/// `out[k] += dir · ∂p/∂q_k` for the world point `p` of frame `frame` (a row combination
+/// `add(k, dir · ∂p/∂q_k)` for every coordinate `k` of the joints of the frames `frames`, in
+/// increasing `k`, for the world point `p` of the last frame of `frames` (a row combination
 /// $d^\mathsf{T} J_v$ of its translational Jacobian, for example its vertical row, a line's
 /// direction, or a force's generalized force $J_v^\mathsf{T} F$) without forming the 3×n
 /// Jacobian. `p` is the point's world position from the last [`forward_kinematics`] (or the
@@ -296,26 +297,24 @@ pub fn point_jacobian<C: MultibodyChain + ?Sized>(
 /// [`point_jacobian`]), so $d \cdot J_k = \omega_k \cdot (p \times d) + v_k \cdot d$ with one
 /// cross product for all columns and no branch on the joint kind.
 ///
+/// The full row is `frames = 0..=frame`; a shorter range starting after a common ancestor serves
+/// the elements whose other end cancels the rest (see `elements/measure.rs`).
+///
 /// # Panics
-/// If `frame >= n_frames` or `out.len() != dof`.
-#[inline]
+/// If the range ends at or beyond `n_frames` (or starts after its end plus one).
+#[inline(always)]
 pub(crate) fn add_projected_point_jacobian(
     ws: &Workspace,
-    frame: usize,
+    frames: core::ops::RangeInclusive<usize>,
     p: Vec3,
     dir: Vec3,
-    out: &mut [f64],
+    mut add: impl FnMut(usize, f64),
 ) {
-    assert_eq!(
-        out.len(),
-        ws.dof,
-        "projected Jacobian: out has the wrong length"
-    );
     let w = p.cross(dir);
-    for c in &ws.coordinate[..=frame] {
+    for c in &ws.coordinate[frames] {
         if let Some(k) = *c {
             let s = ws.subspace[k];
-            out[k] += s.ang.dot(w) + s.lin.dot(dir);
+            add(k, s.ang.dot(w) + s.lin.dot(dir));
         }
     }
 }
