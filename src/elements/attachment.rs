@@ -7,6 +7,7 @@ use crate::kinematics::{
 };
 use crate::spatial::Vec3;
 use crate::workspace::Workspace;
+use core::ops::Range;
 
 /// A point fixed in a frame of the chain, or in the world (the ground).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,20 +64,34 @@ impl Attachment {
         }
     }
 
+    /// The number $m$ of coordinates that move the point: those of the joints of its frame and
+    /// upstream, `0..m` (coordinates are numbered in frame order); 0 for the ground.
+    #[inline(always)]
+    pub(crate) fn coordinates_through(&self, ws: &Workspace) -> usize {
+        match self.frame {
+            Some(f) => ws.coordinate[..=f]
+                .iter()
+                .rev()
+                .find_map(|c| *c)
+                .map_or(0, |k| k + 1),
+            None => 0,
+        }
+    }
+
     /// `add(k, dir · ∂p/∂q_k)` for the point at world position `p` (from
-    /// [`position`](Self::position)), for the coordinates of the joints from frame `first` to the
-    /// point's own frame (`first = 0`: the whole Jacobian row); nothing for the ground.
+    /// [`position`](Self::position)), for the coordinates `k` in `coords` (a part of
+    /// `0..coordinates_through`, see [`add_projected_point_jacobian`]); nothing for the ground.
     #[inline(always)]
     pub(crate) fn add_projected_jacobian(
         &self,
         ws: &Workspace,
-        first: usize,
+        coords: Range<usize>,
         p: Vec3,
         dir: Vec3,
         add: impl FnMut(usize, f64),
     ) {
-        if let Some(f) = self.frame {
-            add_projected_point_jacobian(ws, first..=f, p, dir, add);
+        if self.frame.is_some() {
+            add_projected_point_jacobian(ws, coords, p, dir, add);
         }
     }
 

@@ -36,6 +36,7 @@ use crate::chain::MultibodyChain;
 use crate::error::{Error, Result};
 use crate::spatial::Vec3;
 use crate::workspace::Workspace;
+use core::ops::Range;
 
 /// What a measure evaluation computes beyond the value and the gradient (which it always
 /// writes into `ElementScratch::grad` on `ElementScratch::coords`).
@@ -57,31 +58,28 @@ pub(crate) struct Measured {
     pub(crate) rate: f64,
 }
 
-/// `s.grad[k] = dir · ∂p/∂q_k` for the coordinates of the joints from frame `first` to the frame
-/// of `at` (its world position `p`), which become `s.coords`; returns $\sum_k$ `s.grad[k] qd[k]`
-/// for [`Need::Rate`] (else 0).
+/// `s.grad[k] = dir · ∂p/∂q_k` for the coordinates `coords` (which become `s.coords`) of the
+/// point `at` at world position `p`; returns $\sum_k$ `s.grad[k] qd[k]` for [`Need::Rate`]
+/// (else 0).
 #[inline(always)]
 fn projected_row(
     ws: &Workspace,
     at: &Attachment,
-    first: usize,
+    coords: Range<usize>,
     p: Vec3,
     dir: Vec3,
     need: Need<'_>,
     s: &mut ElementScratch,
 ) -> f64 {
     let grad = &mut s.grad;
-    let (mut lo, mut hi) = (usize::MAX, 0);
     let mut rate = 0.0;
-    at.add_projected_jacobian(ws, first, p, dir, |k, v| {
+    at.add_projected_jacobian(ws, coords.clone(), p, dir, |k, v| {
         grad[k] = v;
         if let Need::Rate(qd) = need {
             rate += v * qd[k];
         }
-        lo = lo.min(k);
-        hi = k + 1;
     });
-    s.coords = lo.min(hi)..hi;
+    s.coords = coords;
     rate
 }
 
@@ -123,9 +121,11 @@ pub(crate) fn distance<C: MultibodyChain + ?Sized>(
     // (the ground sorts first: `None < Some`) does not move: one projected row of the deeper one.
     let u = d.scale(1.0 / l);
     let rate = if b.frame >= a.frame {
-        projected_row(ws, b, a.frame.map_or(0, |f| f + 1), pb, u, need, s)
+        let coords = a.coordinates_through(ws)..b.coordinates_through(ws);
+        projected_row(ws, b, coords, pb, u, need, s)
     } else {
-        projected_row(ws, a, b.frame.map_or(0, |f| f + 1), pa, -u, need, s)
+        let coords = b.coordinates_through(ws)..a.coordinates_through(ws);
+        projected_row(ws, a, coords, pa, -u, need, s)
     };
     if let Need::Hessian = need {
         distance_hessian(chain, ws, a, b, u, l, s);
@@ -175,7 +175,15 @@ pub(crate) fn height<C: MultibodyChain + ?Sized>(
 ) -> Measured {
     // ∇z = the vertical row of the point Jacobian, projected without forming the other rows.
     let p = a.position(ws);
-    let rate = projected_row(ws, a, 0, p, Vec3::unit_z(), need, s);
+    let rate = projected_row(
+        ws,
+        a,
+        0..a.coordinates_through(ws),
+        p,
+        Vec3::unit_z(),
+        need,
+        s,
+    );
     if let Need::Hessian = need {
         let n = s.dof;
         a.hessian(chain, ws, &mut s.hess_a);

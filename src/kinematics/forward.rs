@@ -287,35 +287,35 @@ pub fn point_jacobian<C: MultibodyChain + ?Sized>(
     p
 }
 
-/// `add(k, dir · ∂p/∂q_k)` for every coordinate `k` of the joints of the frames `frames`, in
-/// increasing `k`, for the world point `p` of the last frame of `frames` (a row combination
-/// $d^\mathsf{T} J_v$ of its translational Jacobian, for example its vertical row, a line's
-/// direction, or a force's generalized force $J_v^\mathsf{T} F$) without forming the 3×n
-/// Jacobian. `p` is the point's world position from the last [`forward_kinematics`] (or the
-/// dynamics' pass), whose motion subspaces $S_k = (\omega_k, v_k)$ it reads: the Jacobian
-/// column is $\omega_k \times p + v_k$ (for a revolute joint $a \times (p - o)$, as in
-/// [`point_jacobian`]), so $d \cdot J_k = \omega_k \cdot (p \times d) + v_k \cdot d$ with one
-/// cross product for all columns and no branch on the joint kind.
+/// `add(k, dir · ∂p/∂q_k)` for the coordinates `k` in `coords`, in increasing order, for a world
+/// point `p` of a frame whose upstream joints (its own included) carry those coordinates: a row
+/// combination $d^\mathsf{T} J_v$ of the point's translational Jacobian (for example its
+/// vertical row, a line's direction, or a force's generalized force $J_v^\mathsf{T} F$) without
+/// forming the 3×n Jacobian. `p` is the point's world position from the last
+/// [`forward_kinematics`] (or the dynamics' pass), whose motion subspaces
+/// $S_k = (\omega_k, v_k)$ it reads: the Jacobian column is $\omega_k \times p + v_k$ (for a
+/// revolute joint $a \times (p - o)$, as in [`point_jacobian`]), so
+/// $d \cdot J_k = \omega_k \cdot (p \times d) + v_k \cdot d$ with one cross product for all
+/// columns and no branch on the joint kind.
 ///
-/// The full row is `frames = 0..=frame`; a shorter range starting after a common ancestor serves
-/// the elements whose other end cancels the rest (see `elements/measure.rs`).
+/// Coordinates are numbered in frame order, so the joints of frames `0..=f` carry the
+/// coordinates `0..m` for some `m`: the whole row of a point of frame `f` is `coords = 0..m`, and
+/// a shorter range starting after a common ancestor serves the elements whose other end cancels
+/// the rest (see `elements/measure.rs`).
 ///
 /// # Panics
-/// If the range ends at or beyond `n_frames` (or starts after its end plus one).
+/// If `coords` goes beyond `dof`.
 #[inline(always)]
 pub(crate) fn add_projected_point_jacobian(
     ws: &Workspace,
-    frames: core::ops::RangeInclusive<usize>,
+    coords: core::ops::Range<usize>,
     p: Vec3,
     dir: Vec3,
     mut add: impl FnMut(usize, f64),
 ) {
     let w = p.cross(dir);
-    for c in &ws.coordinate[frames] {
-        if let Some(k) = *c {
-            let s = ws.subspace[k];
-            add(k, s.ang.dot(w) + s.lin.dot(dir));
-        }
+    for (k, s) in coords.clone().zip(&ws.subspace[coords]) {
+        add(k, s.ang.dot(w) + s.lin.dot(dir));
     }
 }
 
