@@ -26,7 +26,12 @@
 //! ## Algorithms
 //! All quantities are spatial vectors at the world origin in world axes (see
 //! [`kinematics`](crate::kinematics) for the recursion of velocities and accelerations), which
-//! makes each algorithm a pair of short loops over the frames, parents first:
+//! makes each algorithm a pair of short loops, parents first. The loops run over *segments*, not
+//! frames: coordinate $k$'s segment is its frame and the fixed frames after it, which share one
+//! motion, so their bodies act as one
+//! ([`MultibodyChain::segment_body`], combined once
+//! when a [`SerialChain`](crate::chain::SerialChain) is built); bodies before the first
+//! coordinate never move and drop out. Below, "body $b$" is a segment:
 //! - [`mass_matrix`]: the composite-rigid-body algorithm. Body $b$ moves only with the
 //!   coordinates of frames $\le b$, so column $j$ of $A$ is the momentum of the composite body of
 //!   all frames $\ge j$ moving with joint $j$'s motion subspace $S_j$,
@@ -115,11 +120,10 @@ pub(crate) fn prepare_unchecked<C: MultibodyChain + ?Sized>(
         inertia,
         ..
     } = ws;
-    for (i, (((t, a), c), si)) in world_t_frame
+    for (i, ((t, a), c)) in world_t_frame
         .iter_mut()
         .zip(axis_world.iter_mut())
         .zip(coordinate.iter())
-        .zip(inertia.iter_mut())
         .enumerate()
     {
         // Work on local copies: reading back what was just stored into the workspace stalls
@@ -128,8 +132,14 @@ pub(crate) fn prepare_unchecked<C: MultibodyChain + ?Sized>(
         let world_t_i = placement.to_transform();
         if let Some(k) = *c {
             subspace[k] = joint_subspace(chain.joint(i).kind, axis, world_t_i.translation);
+            // The bodies before the first coordinate never move and are left out.
+            let body = chain.segment_body(k);
+            inertia[k] = if body.is_massless() {
+                SpatialInertia::zero()
+            } else {
+                SpatialInertia::from_body(&body, &world_t_i)
+            };
         }
-        *si = SpatialInertia::from_body(chain.body(i), &world_t_i);
         *a = axis;
         *t = world_t_i;
     }
