@@ -78,7 +78,7 @@ impl Attachment {
         }
     }
 
-    /// `add(k, dir · ∂p/∂q_k)` for the point at world position `p` (from
+    /// `add(k, project(∂p/∂q_k))` for the point at world position `p` (from
     /// [`position`](Self::position)), for the coordinates `k` in `coords` (a part of
     /// `0..coordinates_through`, see [`add_projected_point_jacobian`]); nothing for the ground.
     #[inline(always)]
@@ -87,11 +87,11 @@ impl Attachment {
         ws: &Workspace,
         coords: Range<usize>,
         p: Vec3,
-        dir: Vec3,
+        project: impl Fn(Vec3) -> f64,
         add: impl FnMut(usize, f64),
     ) {
         if self.frame.is_some() {
-            add_projected_point_jacobian(ws, coords, p, dir, add);
+            add_projected_point_jacobian(ws, coords, p, project, add);
         }
     }
 

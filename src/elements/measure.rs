@@ -58,7 +58,7 @@ pub(crate) struct Measured {
     pub(crate) rate: f64,
 }
 
-/// `s.grad[k] = dir · ∂p/∂q_k` for the coordinates `coords` (which become `s.coords`) of the
+/// `s.grad[k] = project(∂p/∂q_k)` for the coordinates `coords` (which become `s.coords`) of the
 /// point `at` at world position `p`; returns $\sum_k$ `s.grad[k] qd[k]` for [`Need::Rate`]
 /// (else 0).
 #[inline(always)]
@@ -67,13 +67,13 @@ fn projected_row(
     at: &Attachment,
     coords: Range<usize>,
     p: Vec3,
-    dir: Vec3,
+    project: impl Fn(Vec3) -> f64,
     need: Need<'_>,
     s: &mut ElementScratch,
 ) -> f64 {
     let grad = &mut s.grad;
     let mut rate = 0.0;
-    at.add_projected_jacobian(ws, coords.clone(), p, dir, |k, v| {
+    at.add_projected_jacobian(ws, coords.clone(), p, project, |k, v| {
         grad[k] = v;
         if let Need::Rate(qd) = need {
             rate += v * qd[k];
@@ -122,10 +122,10 @@ pub(crate) fn distance<C: MultibodyChain + ?Sized>(
     let u = d.scale(1.0 / l);
     let rate = if b.frame >= a.frame {
         let coords = a.coordinates_through(ws)..b.coordinates_through(ws);
-        projected_row(ws, b, coords, pb, u, need, s)
+        projected_row(ws, b, coords, pb, |c| c.dot(u), need, s)
     } else {
         let coords = b.coordinates_through(ws)..a.coordinates_through(ws);
-        projected_row(ws, a, coords, pa, -u, need, s)
+        projected_row(ws, a, coords, pa, |c| -c.dot(u), need, s)
     };
     if let Need::Hessian = need {
         distance_hessian(chain, ws, a, b, u, l, s);
@@ -175,15 +175,7 @@ pub(crate) fn height<C: MultibodyChain + ?Sized>(
 ) -> Measured {
     // ∇z = the vertical row of the point Jacobian, projected without forming the other rows.
     let p = a.position(ws);
-    let rate = projected_row(
-        ws,
-        a,
-        0..a.coordinates_through(ws),
-        p,
-        Vec3::unit_z(),
-        need,
-        s,
-    );
+    let rate = projected_row(ws, a, 0..a.coordinates_through(ws), p, |c| c.z, need, s);
     if let Need::Hessian = need {
         let n = s.dof;
         a.hessian(chain, ws, &mut s.hess_a);

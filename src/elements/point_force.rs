@@ -121,7 +121,7 @@ impl PointForce {
         let p = self.at.position(ws);
         let coords = 0..self.at.coordinates_through(ws);
         self.at
-            .add_projected_jacobian(ws, coords, p, f, |k, v| d[k] += v);
+            .add_projected_jacobian(ws, coords, p, |c| c.dot(f), |k, v| d[k] += v);
         Ok(())
     }
 }

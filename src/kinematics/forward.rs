@@ -287,16 +287,15 @@ pub fn point_jacobian<C: MultibodyChain + ?Sized>(
     p
 }
 
-/// `add(k, dir · ∂p/∂q_k)` for the coordinates `k` in `coords`, in increasing order, for a world
-/// point `p` of a frame whose upstream joints (its own included) carry those coordinates: a row
-/// combination $d^\mathsf{T} J_v$ of the point's translational Jacobian (for example its
-/// vertical row, a line's direction, or a force's generalized force $J_v^\mathsf{T} F$) without
-/// forming the 3×n Jacobian. `p` is the point's world position from the last
-/// [`forward_kinematics`] (or the dynamics' pass), whose motion subspaces
+/// `add(k, project(∂p/∂q_k))` for the coordinates `k` in `coords`, in increasing order, for a
+/// world point `p` of a frame whose upstream joints (its own included) carry those coordinates:
+/// a projection of the point's translational Jacobian (for example its vertical row `|c| c.z`, a
+/// line's direction `|c| c.dot(u)`, or a force's generalized force $J_v^\mathsf{T} F$ with
+/// `|c| c.dot(f)`) without storing the 3×n Jacobian. `p` is the point's world position from the
+/// last [`forward_kinematics`] (or the dynamics' pass), whose motion subspaces
 /// $S_k = (\omega_k, v_k)$ it reads: the Jacobian column is $\omega_k \times p + v_k$ (for a
-/// revolute joint $a \times (p - o)$, as in [`point_jacobian`]), so
-/// $d \cdot J_k = \omega_k \cdot (p \times d) + v_k \cdot d$ with one cross product for all
-/// columns and no branch on the joint kind.
+/// revolute joint $a \times (p - o)$, as in [`point_jacobian`]), with no branch on the joint
+/// kind; inlined, the components a projection does not read are never computed.
 ///
 /// Coordinates are numbered in frame order, so the joints of frames `0..=f` carry the
 /// coordinates `0..m` for some `m`: the whole row of a point of frame `f` is `coords = 0..m`, and
@@ -310,12 +309,11 @@ pub(crate) fn add_projected_point_jacobian(
     ws: &Workspace,
     coords: core::ops::Range<usize>,
     p: Vec3,
-    dir: Vec3,
+    project: impl Fn(Vec3) -> f64,
     mut add: impl FnMut(usize, f64),
 ) {
-    let w = p.cross(dir);
     for (k, s) in coords.clone().zip(&ws.subspace[coords]) {
-        add(k, s.ang.dot(w) + s.lin.dot(dir));
+        add(k, project(s.ang.cross(p) + s.lin));
     }
 }
 
