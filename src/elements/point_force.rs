@@ -119,7 +119,9 @@ impl PointForce {
             ));
         }
         let p = self.at.position(ws);
-        self.at.add_projected_jacobian(ws, p, f, d);
+        let coords = 0..self.at.coordinates_through(ws);
+        self.at
+            .add_projected_jacobian(ws, coords, p, |c| c.dot(f), |k, v| d[k] += v);
         Ok(())
     }
 }
