@@ -26,8 +26,6 @@ pub struct Workspace {
     pub(crate) n_frames: usize,
     /// Coordinate index of each frame's joint (`None` for fixed joints).
     pub(crate) coordinate: Vec<Option<usize>>,
-    /// The frame of each coordinate (where its segment starts).
-    pub(crate) segment_frame: Vec<usize>,
     /// World placement of each frame, after its joint's motion.
     pub(crate) world_t_frame: Vec<Transform>,
     /// Joint axis of each frame in world axes (zero for fixed joints).
@@ -64,9 +62,6 @@ impl Workspace {
             dof: n,
             n_frames: nf,
             coordinate: (0..nf).map(|i| chain.coordinate_of_frame(i)).collect(),
-            segment_frame: (0..nf)
-                .filter(|&i| chain.coordinate_of_frame(i).is_some())
-                .collect(),
             world_t_frame: vec![Transform::identity(); nf],
             axis_world: vec![Vec3::zeros(); nf],
             sin_cos: vec![(0.0, 1.0); n],

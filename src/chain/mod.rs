@@ -25,6 +25,7 @@ pub use joint::{Joint, JointKind};
 pub use serial::{SerialChain, SerialChainBuilder};
 
 use crate::spatial::{Transform, Vec3};
+use std::borrow::Cow;
 
 /// The composite body of coordinate `k`'s segment (see [`MultibodyChain::segment_body`]).
 pub(crate) fn combine_segment<C: MultibodyChain + ?Sized>(chain: &C, k: usize) -> RigidBody {
@@ -107,8 +108,8 @@ pub trait MultibodyChain {
     /// The provided implementation combines the bodies on every call;
     /// [`SerialChain`] returns the segments it combined once when built. Chains that store
     /// their frames should do the same (the inner loop calls this once per coordinate).
-    fn segment_body(&self, k: usize) -> RigidBody {
-        combine_segment(self, k)
+    fn segment_body(&self, k: usize) -> Cow<'_, RigidBody> {
+        Cow::Owned(combine_segment(self, k))
     }
 
     /// Total mass of all bodies, kg.

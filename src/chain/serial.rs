@@ -3,6 +3,7 @@
 use super::{Joint, JointKind, MultibodyChain, RigidBody};
 use crate::error::{Error, Result};
 use crate::spatial::{Transform, Vec3};
+use std::borrow::Cow;
 
 #[derive(Debug, Clone, PartialEq)]
 struct Frame {
@@ -102,11 +103,11 @@ impl MultibodyChain for SerialChain {
         self.gravity
     }
     #[inline]
-    fn segment_body(&self, k: usize) -> RigidBody {
-        self.segments
-            .get(k)
-            .copied()
-            .unwrap_or_else(RigidBody::massless)
+    fn segment_body(&self, k: usize) -> Cow<'_, RigidBody> {
+        match self.segments.get(k) {
+            Some(b) => Cow::Borrowed(b),
+            None => Cow::Owned(RigidBody::massless()),
+        }
     }
     #[inline]
     fn dof(&self) -> usize {

@@ -40,10 +40,7 @@
 //!   Jacobians).
 //! - [`rnea`]: recursive Newton–Euler inverse dynamics $\tau = A\ddot q + c + g$. Gravity enters
 //!   as a base acceleration $-g$; each body's wrench is $W_b = I_b a_b + v_b \times^* I_b v_b$;
-//!   $\tau_j = S_j^\mathsf{T} \sum_{b \ge j} W_b$. Alone (`rnea`, `nonlinear_effects`) it forms
-//!   $W_b$ at the mass centre, $f = m\ddot c$ and $R(I_c\alpha_l + \omega_l \times I_c\omega_l) + c
-//!   \times f$ with body-frame $\omega_l, \alpha_l$, which needs no spatial inertia; inside
-//!   `forward_dynamics` it uses the spatial inertias formed for $A$.
+//!   $\tau_j = S_j^\mathsf{T} \sum_{b \ge j} W_b$.
 //! - [`nonlinear_effects`]: $c + g$ = `rnea` with $\ddot q = 0$ (exact, no differencing).
 //! - [`forward_dynamics`]: $A$ and $c + g$ as above, then a hand-written square-root-free
 //!   Cholesky factorization $A = L D L^\mathsf{T}$ ([`linalg`](crate::linalg)) on the
@@ -73,7 +70,7 @@ pub use rnea::rnea;
 
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Result};
-use crate::kinematics::{check_workspace, forward_kinematics_unchecked};
+use crate::kinematics::{check_workspace, forward_kinematics_with};
 use crate::spatial::SpatialInertia;
 use crate::workspace::Workspace;
 
@@ -96,21 +93,9 @@ pub(crate) fn prepare<C: MultibodyChain + ?Sized>(
     ws: &mut Workspace,
     q: &[f64],
 ) -> Result<()> {
-    prepare_kinematics(chain, ws, q)?;
-    segment_inertias(chain, ws);
-    Ok(())
-}
-
-/// Checks the workspace and `q`, then runs forward kinematics (with the motion subspaces): all
-/// the Newton–Euler pass needs.
-pub(crate) fn prepare_kinematics<C: MultibodyChain + ?Sized>(
-    chain: &C,
-    ws: &mut Workspace,
-    q: &[f64],
-) -> Result<()> {
     check_workspace(chain, ws)?;
     check_finite_slice("q", q, ws.dof)?;
-    forward_kinematics_unchecked(chain, ws, q);
+    prepare_unchecked(chain, ws, q);
     Ok(())
 }
 
@@ -123,25 +108,16 @@ pub(crate) fn prepare_unchecked<C: MultibodyChain + ?Sized>(
     ws: &mut Workspace,
     q: &[f64],
 ) {
-    forward_kinematics_unchecked(chain, ws, q);
-    segment_inertias(chain, ws);
-}
-
-/// The world spatial inertia of each coordinate's segment (after forward kinematics); the
-/// bodies before the first coordinate never move and are left out.
-fn segment_inertias<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace) {
-    let Workspace {
-        segment_frame,
-        world_t_frame,
-        inertia,
-        ..
-    } = ws;
-    for (k, (si, &f)) in inertia.iter_mut().zip(segment_frame.iter()).enumerate() {
+    // Out of `ws` for the pass (a `Vec` move, no allocation); the bodies before the first
+    // coordinate never move and are left out.
+    let mut inertia = core::mem::take(&mut ws.inertia);
+    forward_kinematics_with(chain, ws, q, |k, world_t_frame, _| {
         let body = chain.segment_body(k);
-        *si = if body.is_massless() {
+        inertia[k] = if body.is_massless() {
             SpatialInertia::zero()
         } else {
-            SpatialInertia::from_body(&body, &world_t_frame[f])
+            SpatialInertia::from_body(&body, world_t_frame)
         };
-    }
+    });
+    ws.inertia = inertia;
 }

@@ -1,7 +1,7 @@
 //! Nonlinear effects $c(q,\dot q) + g(q)$: Newton–Euler with $\ddot q = 0$.
 
-use super::rnea::{rnea_pass, Wrenches};
-use super::{check_result, prepare_kinematics};
+use super::rnea::rnea_pass;
+use super::{check_result, prepare};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Result};
 use crate::workspace::Workspace;
@@ -21,8 +21,8 @@ pub fn nonlinear_effects<C: MultibodyChain + ?Sized>(
     qd: &[f64],
 ) -> Result<()> {
     check_finite_slice("qd", qd, chain.dof())?;
-    prepare_kinematics(chain, ws, q)?;
-    rnea_pass(chain, ws, Wrenches::FromBodies, qd, None, None);
+    prepare(chain, ws, q)?;
+    rnea_pass(chain, ws, qd, None, None);
     check_result("nonlinear effects", &ws.bias)
 }
 
@@ -32,5 +32,5 @@ pub(crate) fn nonlinear_effects_prepared<C: MultibodyChain + ?Sized>(
     ws: &mut Workspace,
     qd: &[f64],
 ) {
-    rnea_pass(chain, ws, Wrenches::FromInertias, qd, None, None);
+    rnea_pass(chain, ws, qd, None, None);
 }

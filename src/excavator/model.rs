@@ -293,7 +293,7 @@ impl MultibodyChain for Excavator {
         self.chain().gravity()
     }
     #[inline]
-    fn segment_body(&self, k: usize) -> RigidBody {
+    fn segment_body(&self, k: usize) -> std::borrow::Cow<'_, RigidBody> {
         self.chain().segment_body(k)
     }
     #[inline]

@@ -24,6 +24,7 @@ pub use acceleration::{frame_angular_motion, point_acceleration_bias};
 pub(crate) use acceleration::{propagate, propagate_bias};
 pub(crate) use forward::{
     add_projected_point_jacobian, chain_placements, check_workspace, forward_kinematics_unchecked,
+    forward_kinematics_with,
 };
 
 pub use forward::{
