@@ -102,17 +102,6 @@ fn check(
     Ok(())
 }
 
-fn attachment() -> impl Strategy<Value = Attachment> {
-    (
-        prop::option::of(0usize..7),
-        prop::array::uniform3(-2.0f64..2.0),
-    )
-        .prop_map(|(f, p)| Attachment {
-            frame: f,
-            point: Vec3::from_array(p),
-        })
-}
-
 fn state() -> impl Strategy<Value = ([f64; 6], [f64; 6])> {
     (
         prop::array::uniform6(-1.0f64..1.0),
@@ -149,8 +138,8 @@ proptest! {
     /// A damped point spring between two random points (frames or ground).
     #[test]
     fn point_spring_force_is_exact_and_zero_on_common_ancestors(
-        a in attachment(),
-        b in attachment(),
+        a in common::attachment(),
+        b in common::attachment(),
         k in 1e3f64..1e6,
         l0 in 0.0f64..3.0,
         c in 0.0f64..1e4,
@@ -170,8 +159,8 @@ proptest! {
     /// `common::POSE`, evaluated at a random pose.
     #[test]
     fn cylinder_force_is_exact_and_zero_on_common_ancestors(
-        a in attachment(),
-        b in attachment(),
+        a in common::attachment(),
+        b in common::attachment(),
         c in 0.0f64..1e4,
         (q, qd) in state(),
     ) {

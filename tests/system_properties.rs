@@ -5,29 +5,18 @@ use system_common as common;
 
 use excavator_dynamics::chain::SerialChain;
 use excavator_dynamics::elements::{
-    Attachment, CylinderSpec, HydraulicCylinder, JointSpring, PointSpring, SupportSpring,
+    CylinderSpec, HydraulicCylinder, JointSpring, PointSpring, SupportSpring,
 };
 use excavator_dynamics::spatial::Vec3;
 use excavator_dynamics::system::MechanicalSystem;
 use proptest::prelude::*;
 
-fn attachment() -> impl Strategy<Value = Attachment> {
-    (
-        prop::option::of(0usize..7),
-        prop::array::uniform3(-2.0f64..2.0),
-    )
-        .prop_map(|(f, p)| Attachment {
-            frame: f,
-            point: Vec3::from_array(p),
-        })
-}
-
 /// A random layout: a point spring (random free length, so l ≠ l0 exercises ∇²l), a support on a
 /// random frame, a joint spring, and a cylinder with a stroke wide enough for any random pose.
 fn layout() -> impl Strategy<Value = MechanicalSystem<SerialChain>> {
     (
-        attachment(),
-        attachment(),
+        common::attachment(),
+        common::attachment(),
         1e3f64..1e6,
         0.0f64..3.0,
         (
@@ -37,7 +26,7 @@ fn layout() -> impl Strategy<Value = MechanicalSystem<SerialChain>> {
             -1.0f64..1.0,
         ),
         (0usize..6, 1e2f64..1e5, -1.0f64..1.0),
-        (attachment(), attachment()),
+        (common::attachment(), common::attachment()),
     )
         .prop_filter("distinct spring ends", |(a, b, ..)| {
             a.frame.is_some() || b.frame.is_some()

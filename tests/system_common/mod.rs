@@ -9,6 +9,7 @@ use excavator_dynamics::elements::{
 };
 use excavator_dynamics::spatial::Vec3;
 use excavator_dynamics::system::MechanicalSystem;
+use proptest::prelude::*;
 
 /// The crate's excavator-shaped 6-DOF chain, `q = [z_c, φ, θ, α, β, γ]` (frames z_c, phi,
 /// theta, platform (fixed), alpha, beta, gamma).
@@ -145,4 +146,16 @@ pub fn fd_hessian(sys: &MechanicalSystem<SerialChain>, q: &[f64], h: f64) -> Vec
         }
     }
     out
+}
+
+/// A random attachment: on one of the 7 frames or the ground (`None`), at a point within ±2 m.
+pub fn attachment() -> impl Strategy<Value = Attachment> {
+    (
+        prop::option::of(0usize..7),
+        prop::array::uniform3(-2.0f64..2.0),
+    )
+        .prop_map(|(f, p)| Attachment {
+            frame: f,
+            point: Vec3::from_array(p),
+        })
 }
