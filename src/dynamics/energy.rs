@@ -3,7 +3,7 @@
 use super::{check_result, prepare};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Result};
-use crate::kinematics::{check_workspace, forward_kinematics_unchecked, propagate};
+use crate::kinematics::{forward_kinematics, propagate};
 use crate::spatial::Motion;
 use crate::workspace::Workspace;
 
@@ -46,9 +46,7 @@ pub fn gravity_potential<C: MultibodyChain + ?Sized>(
     ws: &mut Workspace,
     q: &[f64],
 ) -> Result<f64> {
-    check_workspace(chain, ws)?;
-    check_finite_slice("q", q, ws.dof)?;
-    forward_kinematics_unchecked(chain, ws, q);
+    forward_kinematics(chain, ws, q)?;
     let g = chain.gravity();
     let v = ws
         .world_t_frame

@@ -70,7 +70,7 @@ pub use rnea::rnea;
 
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Result};
-use crate::kinematics::{check_workspace, forward_kinematics_with};
+use crate::kinematics::{check_workspace_and_q, forward_kinematics_with};
 use crate::spatial::SpatialInertia;
 use crate::workspace::Workspace;
 
@@ -93,8 +93,7 @@ pub(crate) fn prepare<C: MultibodyChain + ?Sized>(
     ws: &mut Workspace,
     q: &[f64],
 ) -> Result<()> {
-    check_workspace(chain, ws)?;
-    check_finite_slice("q", q, ws.dof)?;
+    check_workspace_and_q(chain, ws, q)?;
     prepare_unchecked(chain, ws, q);
     Ok(())
 }

@@ -63,8 +63,7 @@ pub fn forward_kinematics<C: MultibodyChain + ?Sized>(
     ws: &mut Workspace,
     q: &[f64],
 ) -> Result<()> {
-    check_workspace(chain, ws)?;
-    check_finite_slice("q", q, ws.dof)?;
+    check_workspace_and_q(chain, ws, q)?;
     forward_kinematics_unchecked(chain, ws, q);
     Ok(())
 }
@@ -254,6 +253,16 @@ fn same_bits(a: Vec3, b: Vec3) -> bool {
         | (a.y.to_bits() ^ b.y.to_bits())
         | (a.z.to_bits() ^ b.z.to_bits()))
         == 0
+}
+
+/// Checks that `ws` was sized for `chain` and that `q` has its length and finite entries.
+pub(crate) fn check_workspace_and_q<C: MultibodyChain + ?Sized>(
+    chain: &C,
+    ws: &Workspace,
+    q: &[f64],
+) -> Result<()> {
+    check_workspace(chain, ws)?;
+    check_finite_slice("q", q, ws.dof)
 }
 
 /// Checks that `ws` was sized for `chain`.
