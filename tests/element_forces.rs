@@ -8,7 +8,7 @@ use system_common as common;
 
 use excavator_dynamics::chain::{MultibodyChain, SerialChain};
 use excavator_dynamics::elements::{
-    Attachment, CylinderSpec, Element, HydraulicCylinder, PointSpring, SupportSpring,
+    Attachment, Element, HydraulicCylinder, PointSpring, SupportSpring,
 };
 use excavator_dynamics::kinematics::{forward_kinematics, point_position};
 use excavator_dynamics::spatial::Vec3;
@@ -166,15 +166,7 @@ proptest! {
     ) {
         let chain = common::excavator_chain();
         prop_assume!(common::pin_distance(&chain, a, b, &q) > 1e-2);
-        let spec = CylinderSpec {
-            bore: 0.12,
-            rod_diameter: 0.07,
-            stroke: 20.0,
-            retracted_length: 1e-3,
-            dead_volume_piston: 1e-4,
-            dead_volume_rod: 1e-4,
-            bulk_modulus: 1.4e9,
-        };
+        let spec = common::long_stroke_cylinder();
         let locked = common::pin_distance(&chain, a, b, &common::POSE).max(0.01);
         let cyl = HydraulicCylinder::new("c", spec, a, b, locked).unwrap().with_damping(c).unwrap();
         let k = cyl.stiffness();

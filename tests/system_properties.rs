@@ -4,9 +4,7 @@ mod system_common;
 use system_common as common;
 
 use excavator_dynamics::chain::SerialChain;
-use excavator_dynamics::elements::{
-    CylinderSpec, HydraulicCylinder, JointSpring, PointSpring, SupportSpring,
-};
+use excavator_dynamics::elements::{HydraulicCylinder, JointSpring, PointSpring, SupportSpring};
 use excavator_dynamics::spatial::Vec3;
 use excavator_dynamics::system::MechanicalSystem;
 use proptest::prelude::*;
@@ -44,15 +42,7 @@ fn layout() -> impl Strategy<Value = MechanicalSystem<SerialChain>> {
                 .unwrap();
             sys.add_element(JointSpring::new("j", jc, jk, jr).unwrap())
                 .unwrap();
-            let spec = CylinderSpec {
-                bore: 0.12,
-                rod_diameter: 0.07,
-                stroke: 20.0,
-                retracted_length: 1e-3,
-                dead_volume_piston: 1e-4,
-                dead_volume_rod: 1e-4,
-                bulk_modulus: 1.4e9,
-            };
+            let spec = common::long_stroke_cylinder();
             let l = common::pin_distance(sys.chain(), ca, cb, &common::POSE).max(0.01);
             if let Ok(c) = HydraulicCylinder::new("c", spec, ca, cb, l) {
                 sys.add_element(c).unwrap();

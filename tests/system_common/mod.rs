@@ -159,3 +159,17 @@ pub fn attachment() -> impl Strategy<Value = Attachment> {
             point: Vec3::from_array(p),
         })
 }
+
+/// A cylinder of 120 mm bore and 70 mm rod with a stroke long enough (20 m) for any random pin
+/// placement of the property tests.
+pub fn long_stroke_cylinder() -> CylinderSpec {
+    CylinderSpec {
+        bore: 0.12,
+        rod_diameter: 0.07,
+        stroke: 20.0,
+        retracted_length: 1e-3,
+        dead_volume_piston: 1e-4,
+        dead_volume_rod: 1e-4,
+        bulk_modulus: 1.4e9,
+    }
+}
