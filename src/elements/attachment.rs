@@ -33,6 +33,18 @@ impl Attachment {
     }
 
     /// Checks the point is finite and the frame exists in `chain`; `name` prefixes the message.
+    /// Checks the two ends `a` and `b` of the element `name` (as [`check`](Self::check), the
+    /// fields named `name.a` and `name.b`).
+    pub(crate) fn check_pair<C: MultibodyChain + ?Sized>(
+        name: &str,
+        a: &Attachment,
+        b: &Attachment,
+        chain: &C,
+    ) -> Result<()> {
+        a.check(&format!("{name}.a"), chain)?;
+        b.check(&format!("{name}.b"), chain)
+    }
+
     pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, name: &str, chain: &C) -> Result<()> {
         for (i, v) in self.point.to_array().iter().enumerate() {
             if !v.is_finite() {

@@ -213,11 +213,7 @@ impl HydraulicCylinder {
             spec,
             a,
             b,
-            law: SpringLaw {
-                stiffness: k,
-                free: locked_length,
-                damping: 0.0,
-            },
+            law: SpringLaw::undamped(k, locked_length),
         })
     }
 
@@ -251,8 +247,7 @@ impl HydraulicCylinder {
     /// # Errors
     /// [`Error::InvalidParameter`] for a negative or non-finite value.
     pub fn with_damping(mut self, damping: f64) -> Result<Self> {
-        check_non_negative(&format!("{}.damping", self.name), damping)?;
-        self.law.damping = damping;
+        self.law = self.law.with_damping(&self.name, damping)?;
         Ok(self)
     }
 
@@ -290,8 +285,7 @@ impl HydraulicCylinder {
     }
 
     pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
-        self.a.check(&format!("{}.a", self.name), chain)?;
-        self.b.check(&format!("{}.b", self.name), chain)
+        Attachment::check_pair(&self.name, &self.a, &self.b, chain)
     }
 
     /// Pin distance (gradient/Hessian into `sc`), checked against the stroke.

@@ -32,11 +32,7 @@ impl JointSpring {
         Ok(JointSpring {
             name,
             coordinate,
-            law: SpringLaw {
-                stiffness,
-                free: rest,
-                damping: 0.0,
-            },
+            law: SpringLaw::undamped(stiffness, rest),
         })
     }
 
@@ -45,8 +41,7 @@ impl JointSpring {
     /// # Errors
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a negative or non-finite value.
     pub fn with_damping(mut self, damping: f64) -> Result<Self> {
-        check_non_negative(&format!("{}.damping", self.name), damping)?;
-        self.law.damping = damping;
+        self.law = self.law.with_damping(&self.name, damping)?;
         Ok(self)
     }
 

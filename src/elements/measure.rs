@@ -33,7 +33,7 @@
 
 use super::{Attachment, ElementScratch};
 use crate::chain::MultibodyChain;
-use crate::error::{Error, Result};
+use crate::error::{check_non_negative, Error, Result};
 use crate::spatial::Vec3;
 use crate::workspace::Workspace;
 use core::ops::Range;
@@ -214,6 +214,22 @@ pub(crate) struct SpringLaw {
 }
 
 impl SpringLaw {
+    /// An undamped spring of stiffness `stiffness` relaxed at `free`.
+    pub(crate) fn undamped(stiffness: f64, free: f64) -> Self {
+        SpringLaw {
+            stiffness,
+            free,
+            damping: 0.0,
+        }
+    }
+
+    /// The same law with damping coefficient `damping` (≥ 0, finite; `name` prefixes the field
+    /// in the error).
+    pub(crate) fn with_damping(self, name: &str, damping: f64) -> Result<Self> {
+        check_non_negative(&format!("{name}.damping"), damping)?;
+        Ok(SpringLaw { damping, ..self })
+    }
+
     pub(crate) fn potential(&self, s: f64) -> f64 {
         0.5 * self.stiffness * (s - self.free) * (s - self.free)
     }

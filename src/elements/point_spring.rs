@@ -42,11 +42,7 @@ impl PointSpring {
             name,
             a,
             b,
-            law: SpringLaw {
-                stiffness,
-                free: free_length,
-                damping: 0.0,
-            },
+            law: SpringLaw::undamped(stiffness, free_length),
         })
     }
 
@@ -55,8 +51,7 @@ impl PointSpring {
     /// # Errors
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a negative or non-finite value.
     pub fn with_damping(mut self, damping: f64) -> Result<Self> {
-        check_non_negative(&format!("{}.damping", self.name), damping)?;
-        self.law.damping = damping;
+        self.law = self.law.with_damping(&self.name, damping)?;
         Ok(self)
     }
 
@@ -90,8 +85,7 @@ impl PointSpring {
     }
 
     pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
-        self.a.check(&format!("{}.a", self.name), chain)?;
-        self.b.check(&format!("{}.b", self.name), chain)
+        Attachment::check_pair(&self.name, &self.a, &self.b, chain)
     }
 
     #[inline(always)]

@@ -46,11 +46,7 @@ impl SupportSpring {
         Ok(SupportSpring {
             name,
             at: Attachment::on_frame(frame, point),
-            law: SpringLaw {
-                stiffness,
-                free: free_height,
-                damping: 0.0,
-            },
+            law: SpringLaw::undamped(stiffness, free_height),
         })
     }
 
@@ -59,8 +55,7 @@ impl SupportSpring {
     /// # Errors
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a negative or non-finite value.
     pub fn with_damping(mut self, damping: f64) -> Result<Self> {
-        check_non_negative(&format!("{}.damping", self.name), damping)?;
-        self.law.damping = damping;
+        self.law = self.law.with_damping(&self.name, damping)?;
         Ok(self)
     }
 
