@@ -1,6 +1,6 @@
 //! Bogacki–Shampine 3(2): the low-order adaptive pair, on the shared embedded core.
 
-use super::embedded::{dense_theta, EmbeddedCore};
+use super::embedded::EmbeddedCore;
 use super::options::AdaptiveOptions;
 use super::tableau::BS3;
 use super::{OdeSystem, Stats, StepOutcome, Stepper};
@@ -38,8 +38,6 @@ pub struct Bs3 {
     core: EmbeddedCore<4>,
     /// Hermite data of the last accepted step: x_n, x_{n+1}, h k_1, h k_4 (contiguous).
     herm: Vec<f64>,
-    dense_t: f64,
-    dense_h: f64,
 }
 
 impl Bs3 {
@@ -51,8 +49,6 @@ impl Bs3 {
         Ok(Self {
             core: EmbeddedCore::new(dim, options, &BS3)?,
             herm: vec![0.0; 4 * dim],
-            dense_t: 0.0,
-            dense_h: 0.0,
         })
     }
 
@@ -87,7 +83,6 @@ impl Stepper for Bs3 {
         t_end: f64,
         h0: Option<f64>,
     ) -> Result<f64> {
-        self.dense_h = 0.0;
         self.core.initialize(system, t0, x0, t_end, h0)
     }
 
@@ -98,34 +93,25 @@ impl Stepper for Bs3 {
         x: &mut [f64],
         h: f64,
     ) -> Result<StepOutcome> {
-        let a = self.core.attempt(system, t, x, h)?;
-        if a.accepted {
-            let n = self.core.n;
-            let (x0, rest) = self.herm.split_at_mut(n);
+        let herm = &mut self.herm;
+        self.core.step(system, t, x, h, |core, x| {
+            let n = core.n;
+            let (x0, rest) = herm.split_at_mut(n);
             let (x1, rest) = rest.split_at_mut(n);
             let (hk1, hk4) = rest.split_at_mut(n);
-            let k = &self.core.k;
+            let k = &core.k;
             x0.copy_from_slice(x);
-            x1.copy_from_slice(&self.core.xs);
+            x1.copy_from_slice(&core.xs);
             for m in 0..n {
                 hk1[m] = h * k[m];
                 hk4[m] = h * k[3 * n + m];
             }
-            self.dense_t = t;
-            self.dense_h = h;
-            self.core.commit(t + h, x);
-        }
-        Ok(StepOutcome {
-            accepted: a.accepted,
-            h,
-            h_next: a.h_next,
-            error_norm: a.error_norm,
         })
     }
 
     fn interpolate_into(&self, t: f64, out: &mut [f64]) -> Result<()> {
         let n = self.core.n;
-        let th = dense_theta(t, self.dense_t, self.dense_h, out, n)?;
+        let th = self.core.theta(t, out)?;
         let (th2, th3) = (th * th, th * th * th);
         let h00 = 2.0 * th3 - 3.0 * th2 + 1.0;
         let h10 = th3 - 2.0 * th2 + th;

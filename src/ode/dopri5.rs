@@ -1,6 +1,6 @@
 //! The Dormand–Prince 5(4) stepper (the math is in the docs of [`Dopri5`]).
 
-use super::embedded::{dense_theta, EmbeddedCore};
+use super::embedded::EmbeddedCore;
 use super::options::AdaptiveOptions;
 use super::tableau::{accumulate, DOPRI5, DOPRI5_DENSE};
 use super::{OdeSystem, Stats, StepOutcome, Stepper};
@@ -69,9 +69,6 @@ pub struct Dopri5 {
     core: EmbeddedCore<7>,
     /// Dense-output coefficients r1..r5 of the last accepted step, contiguous.
     rcont: Vec<f64>,
-    /// Start time and size of the last accepted step (`h = 0`: none yet).
-    dense_t: f64,
-    dense_h: f64,
 }
 
 impl Dopri5 {
@@ -83,8 +80,6 @@ impl Dopri5 {
         Ok(Self {
             core: EmbeddedCore::new(dim, options, &DOPRI5)?,
             rcont: vec![0.0; 5 * dim],
-            dense_t: 0.0,
-            dense_h: 0.0,
         })
     }
 
@@ -119,7 +114,6 @@ impl Stepper for Dopri5 {
         t_end: f64,
         h0: Option<f64>,
     ) -> Result<f64> {
-        self.dense_h = 0.0;
         self.core.initialize(system, t0, x0, t_end, h0)
     }
 
@@ -130,18 +124,18 @@ impl Stepper for Dopri5 {
         x: &mut [f64],
         h: f64,
     ) -> Result<StepOutcome> {
-        let a = self.core.attempt(system, t, x, h)?;
-        if a.accepted {
+        let rcont = &mut self.rcont;
+        self.core.step(system, t, x, h, |core, x| {
             // Dense output coefficients (CONTD5 of dopri5.f) before the stages move on.
-            let n = self.core.n;
-            let (r1, rest) = self.rcont.split_at_mut(n);
+            let n = core.n;
+            let (r1, rest) = rcont.split_at_mut(n);
             let (r2, rest) = rest.split_at_mut(n);
             let (r3, rest) = rest.split_at_mut(n);
             let (r4, r5) = rest.split_at_mut(n);
-            let k = &self.core.k;
+            let k = &core.k;
             let (k1, k7) = (&k[..n], &k[6 * n..]);
             for m in 0..n {
-                let ydiff = self.core.xs[m] - x[m];
+                let ydiff = core.xs[m] - x[m];
                 let bspl = h * k1[m] - ydiff;
                 r1[m] = x[m];
                 r2[m] = ydiff;
@@ -150,21 +144,12 @@ impl Stepper for Dopri5 {
             }
             r5.fill(0.0);
             accumulate(r5, h, &DOPRI5_DENSE, k);
-            self.dense_t = t;
-            self.dense_h = h;
-            self.core.commit(t + h, x);
-        }
-        Ok(StepOutcome {
-            accepted: a.accepted,
-            h,
-            h_next: a.h_next,
-            error_norm: a.error_norm,
         })
     }
 
     fn interpolate_into(&self, t: f64, out: &mut [f64]) -> Result<()> {
         let n = self.core.n;
-        let th = dense_theta(t, self.dense_t, self.dense_h, out, n)?;
+        let th = self.core.theta(t, out)?;
         let th1 = 1.0 - th;
         let r = &self.rcont;
         for (m, o) in out.iter_mut().enumerate() {

@@ -30,7 +30,7 @@
 use super::options::AdaptiveOptions;
 use super::stepper::{check_len, check_step};
 use super::tableau::{accumulate, explicit_stages, ButcherTableau};
-use super::{OdeSystem, Stats};
+use super::{OdeSystem, Stats, StepOutcome};
 use crate::{Error, Result};
 
 /// Buffers and controller state of an FSAL embedded pair with `S` stages.
@@ -51,6 +51,10 @@ pub(crate) struct EmbeddedCore<const S: usize> {
     err_old: f64,
     last_rejected: bool,
     h_max: f64,
+    /// Start and size of the last accepted step, the window of the dense output (`h = 0`:
+    /// none yet).
+    dense_t: f64,
+    dense_h: f64,
     pub(crate) stats: Stats,
 }
 
@@ -82,6 +86,8 @@ impl<const S: usize> EmbeddedCore<S> {
             err_old: 1e-4,
             last_rejected: false,
             h_max: f64::INFINITY,
+            dense_t: 0.0,
+            dense_h: 0.0,
             stats: Stats::default(),
         })
     }
@@ -107,6 +113,7 @@ impl<const S: usize> EmbeddedCore<S> {
             check_step("step", h)?;
         }
         self.stats = Stats::default();
+        self.dense_h = 0.0;
         self.err_old = 1e-4;
         self.last_rejected = false;
         self.h_max = self.opts.h_max.unwrap_or((t_end - t0).abs());
@@ -183,7 +190,7 @@ impl<const S: usize> EmbeddedCore<S> {
 
     /// Computes the stages and the error of a step of size `h` from `(t, x)` and the next step
     /// proposal; leaves the candidate in `xs` and `x` untouched. Call [`Self::commit`] to accept.
-    pub(crate) fn attempt<Sys: OdeSystem + ?Sized>(
+    fn attempt<Sys: OdeSystem + ?Sized>(
         &mut self,
         system: &mut Sys,
         t: f64,
@@ -250,9 +257,40 @@ impl<const S: usize> EmbeddedCore<S> {
         }
     }
 
+    /// One step of size `h` from `(t, x)`: [`Self::attempt`]; if accepted, `record(self, x)` reads
+    /// the stages, the candidate and the old state for the dense output, then the step is
+    /// committed and becomes the window of [`Self::theta`].
+    pub(crate) fn step<Sys: OdeSystem + ?Sized>(
+        &mut self,
+        system: &mut Sys,
+        t: f64,
+        x: &mut [f64],
+        h: f64,
+        record: impl FnOnce(&Self, &[f64]),
+    ) -> Result<StepOutcome> {
+        let a = self.attempt(system, t, x, h)?;
+        if a.accepted {
+            record(self, x);
+            self.dense_t = t;
+            self.dense_h = h;
+            self.commit(t + h, x);
+        }
+        Ok(StepOutcome {
+            accepted: a.accepted,
+            h,
+            h_next: a.h_next,
+            error_norm: a.error_norm,
+        })
+    }
+
+    /// The fraction $\vartheta \in [0, 1]$ of `t` in the last accepted step (see [`dense_theta`]).
+    pub(crate) fn theta(&self, t: f64, out: &[f64]) -> Result<f64> {
+        dense_theta(t, self.dense_t, self.dense_h, out, self.n)
+    }
+
     /// Accepts the step just attempted: `x` becomes the candidate and the last stage becomes the
     /// next first stage (FSAL).
-    pub(crate) fn commit(&mut self, t_new: f64, x: &mut [f64]) {
+    fn commit(&mut self, t_new: f64, x: &mut [f64]) {
         let n = self.n;
         x.copy_from_slice(&self.xs);
         self.k.copy_within((S - 1) * n..S * n, 0);
