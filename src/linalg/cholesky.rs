@@ -132,19 +132,7 @@ mod tests {
     #[test]
     fn factor_and_solve_reproduce_the_matrix() {
         let n = 5;
-        let g: Vec<f64> = (0..n * n)
-            .map(|k| ((k * 7 + 3) % 11) as f64 / 11.0 - 0.4)
-            .collect();
-        let mut a = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                let mut s = if i == j { n as f64 } else { 0.0 };
-                for k in 0..n {
-                    s += g[i + k * n] * g[j + k * n];
-                }
-                a[i + j * n] = s;
-            }
-        }
+        let a = crate::linalg::spd_test_matrix(n);
         let mut l = a.clone();
         cholesky_factor_in_place(&mut l, n, "A").unwrap();
         for i in 0..n {

@@ -11,3 +11,23 @@ mod ldlt;
 pub use cholesky::{cholesky_factor_in_place, cholesky_solve_in_place};
 pub use complex_lu::{complex_lu_factor_in_place, complex_lu_solve_in_place};
 pub(crate) use ldlt::{ldlt_factor_into, ldlt_solve_in_place};
+
+/// The SPD test matrix $A = G G^\mathsf{T} + n I$ (column-major, entries O(n)) from a fixed
+/// pseudo-random $G$, for the factorization tests.
+#[cfg(test)]
+pub(crate) fn spd_test_matrix(n: usize) -> Vec<f64> {
+    let g: Vec<f64> = (0..n * n)
+        .map(|k| ((k * 7 + 3) % 11) as f64 / 11.0 - 0.4)
+        .collect();
+    let mut a = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            let mut s = if i == j { n as f64 } else { 0.0 };
+            for k in 0..n {
+                s += g[i + k * n] * g[j + k * n];
+            }
+            a[i + j * n] = s;
+        }
+    }
+    a
+}
