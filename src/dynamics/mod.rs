@@ -111,12 +111,8 @@ pub(crate) fn prepare_unchecked<C: MultibodyChain + ?Sized>(
     // coordinate never move and are left out.
     let mut inertia = core::mem::take(&mut ws.inertia);
     forward_kinematics_with(chain, ws, q, |k, world_t_frame, _| {
-        let body = chain.segment_body(k);
-        inertia[k] = if body.is_massless() {
-            SpatialInertia::zero()
-        } else {
-            SpatialInertia::from_body(&body, world_t_frame)
-        };
+        // Massless segments give the zero inertia (`from_body` tests for them).
+        inertia[k] = SpatialInertia::from_body(&chain.segment_body(k), world_t_frame);
     });
     ws.inertia = inertia;
 }
