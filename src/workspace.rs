@@ -3,7 +3,7 @@
 //! This is Pinocchio's Model/Data split: the chain is immutable data, the workspace is sized once
 //! for it by [`Workspace::new`] and reused for every call, so the inner loop allocates nothing.
 
-use crate::chain::MultibodyChain;
+use crate::chain::{MultibodyChain, Segment};
 use crate::spatial::{Motion, SpatialInertia, Transform, Vec3, Wrench};
 use faer::MatRef;
 
@@ -14,9 +14,10 @@ use faer::MatRef;
 /// [`forward_kinematics`](crate::kinematics::forward_kinematics),
 /// [`mass_matrix_ref`](Self::mass_matrix_ref) after [`mass_matrix`](crate::dynamics::mass_matrix),
 /// [`bias`](Self::bias) after [`nonlinear_effects`](crate::dynamics::nonlinear_effects).
-/// Every dynamics function runs the forward kinematics itself, and
-/// [`forward_dynamics`](crate::dynamics::forward_dynamics) leaves all three (plus the
-/// $L D L^\mathsf{T}$ factor of the inertia matrix) for reuse.
+/// Every dynamics function does its own kinematics: `mass_matrix`, `nonlinear_effects`, `rnea`
+/// and `kinetic_energy` work in the segments' own frames and leave no world placements;
+/// [`forward_dynamics`](crate::dynamics::forward_dynamics) runs the forward kinematics and
+/// leaves all three (plus the $L D L^\mathsf{T}$ factor of the inertia matrix) for reuse.
 ///
 /// A workspace belongs to the chain it was built for: the algorithms reject one whose sizes
 /// (frames, coordinates) differ, but cannot tell apart two chains of identical sizes.
@@ -34,13 +35,12 @@ pub struct Workspace {
     pub(crate) sin_cos: Vec<(f64, f64)>,
     /// Joint motion subspace of each coordinate at the world origin.
     pub(crate) subspace: Vec<Motion>,
-    /// Spatial inertia at the world origin of each coordinate's segment: the bodies of the
-    /// frames that coordinate `k` moves and no later coordinate does (its own frame and the
-    /// fixed frames after it). They share one velocity and acceleration, so the dynamics
-    /// algorithms treat each segment as one body.
-    pub(crate) inertia: Vec<SpatialInertia>,
     /// Wrench (inertial minus gravity) of each segment, from the Newton–Euler pass.
+    /// World spatial inertias of the segments (the world-frame passes).
+    pub(crate) inertia: Vec<SpatialInertia>,
     pub(crate) wrench: Vec<Wrench>,
+    /// The segments of a chain that stores none, assembled on each call.
+    pub(crate) segments: Vec<Segment>,
     /// Inertia matrix, column-major `dof × dof`.
     pub(crate) mass: Vec<f64>,
     /// Nonlinear effects `c(q, q̇) + g(q)`, length `dof`.
@@ -68,6 +68,7 @@ impl Workspace {
             subspace: vec![Motion::zero(); n],
             inertia: vec![SpatialInertia::default(); n],
             wrench: vec![Wrench::zero(); n],
+            segments: (0..n).map(|k| Segment::of_chain(chain, k)).collect(),
             mass: vec![0.0; n * n],
             bias: vec![0.0; n],
             factor: vec![0.0; n * n],

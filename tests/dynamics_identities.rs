@@ -203,7 +203,7 @@ fn mass_matrix_equals_energy_assembly() {
 }
 
 /// A chain that implements only the required methods of `MultibodyChain`, so the dynamics run
-/// on the provided `segment_body` (bodies combined on every call) instead of the segments
+/// on the provided `segment` (assembled on every call) instead of the segments
 /// `SerialChain` stores.
 struct Uncached(SerialChain);
 

@@ -181,6 +181,23 @@ proptest! {
             prop_assert!((back[i] - qdd[i]).abs() <= 1e-13 * cond * (1.0 + max_abs(&tau) / eig[0]),
                 "qdd[{}] {} vs {}", i, back[i], qdd[i]);
         }
+
+        // Two implementations: `mass_matrix` and `nonlinear_effects` run in the segments' own
+        // frames, `forward_dynamics` in world axes at the world origin (it leaves its A and
+        // c + g in the workspace). Same rounding budget as the energy assembly above; c + g
+        // scales with max|A|·(1 + |q̇|²) and the gravity forces.
+        let a_world = mat(&ws);
+        let b_world = ws.bias().to_vec();
+        for k in 0..n * n {
+            prop_assert!((a[k] - a_world[k]).abs() <= 1e-10 * scale,
+                "A[{}] {} (segment frames) vs {} (world)", k, a[k], a_world[k]);
+        }
+        dynamics::nonlinear_effects(&chain, &mut ws, &q, &qd).unwrap();
+        let b_scale = max_abs(&b_world) + scale * (1.0 + max_abs(&qd).powi(2));
+        for (i, (x, y)) in ws.bias().iter().zip(&b_world).enumerate() {
+            prop_assert!((x - y).abs() <= 1e-10 * b_scale,
+                "c + g [{}] {} (segment frames) vs {} (world)", i, x, y);
+        }
     }
 }
 

@@ -18,35 +18,16 @@
 
 mod body;
 mod joint;
+mod segment;
 mod serial;
 
 pub use body::RigidBody;
 pub use joint::{Joint, JointKind};
+pub(crate) use segment::JointShape;
+pub use segment::Segment;
 pub use serial::{SerialChain, SerialChainBuilder};
 
 use crate::spatial::{Transform, Vec3};
-use std::borrow::Cow;
-
-/// The composite body of coordinate `k`'s segment (see [`MultibodyChain::segment_body`]).
-pub(crate) fn combine_segment<C: MultibodyChain + ?Sized>(chain: &C, k: usize) -> RigidBody {
-    let Some(first) = chain.frame_of_coordinate(k) else {
-        return RigidBody::massless();
-    };
-    let mut body = *chain.body(first);
-    // Placement of frame i in frame `first` (fixed joints do not move).
-    let mut first_t_i = Transform::identity();
-    for i in first + 1..chain.n_frames() {
-        if chain.joint(i).is_moving() {
-            break;
-        }
-        first_t_i = first_t_i.compose(chain.parent_t_joint(i));
-        let b = chain.body(i);
-        if !b.is_massless() {
-            body = body.combined(&b.transformed(&first_t_i));
-        }
-    }
-    body
-}
 
 /// Standard gravity, m/s² (ISO 80000-3), along +z: the world z axis points down.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
@@ -99,17 +80,18 @@ pub trait MultibodyChain {
             .nth(k)
     }
 
-    /// The rigid body of coordinate `k`'s *segment*: the bodies of its frame
-    /// (`frame_of_coordinate(k)`) and of the fixed frames after it, up to the next moving joint.
-    /// They move together, so the dynamics algorithms treat the segment as one body:
-    /// this is their composite ([`RigidBody::combined`]) in frame `frame_of_coordinate(k)`.
-    /// Massless if `k ≥ dof()`.
+    /// The chain's *segments* ([`Segment`]), one per coordinate, if the chain stores them:
+    /// coordinate `k`'s joint, the fixed placement that leads to it from the previous
+    /// coordinate's frame, and the composite body of its frame (`frame_of_coordinate(k)`) and of
+    /// the fixed frames after it, which move together. The dynamics algorithms run over the
+    /// segments.
     ///
-    /// The provided implementation combines the bodies on every call;
-    /// [`SerialChain`] returns the segments it combined once when built. Chains that store
-    /// their frames should do the same (the inner loop calls this once per coordinate).
-    fn segment_body(&self, k: usize) -> Cow<'_, RigidBody> {
-        Cow::Owned(combine_segment(self, k))
+    /// The provided implementation returns `None`: the algorithms then assemble the segments
+    /// ([`Segment::of_chain`]) into the workspace on every call. [`SerialChain`] returns the
+    /// segments it assembled once when built; chains that store their frames should do the same.
+    /// A slice whose length is not `dof()` is ignored.
+    fn segments(&self) -> Option<&[Segment]> {
+        None
     }
 
     /// Total mass of all bodies, kg.

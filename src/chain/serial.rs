@@ -1,9 +1,8 @@
 //! [`SerialChain`]: a chain stored as plain data, built and validated by [`SerialChainBuilder`].
 
-use super::{Joint, JointKind, MultibodyChain, RigidBody};
+use super::{Joint, JointKind, MultibodyChain, RigidBody, Segment};
 use crate::error::{Error, Result};
 use crate::spatial::{Transform, Vec3};
-use std::borrow::Cow;
 
 #[derive(Debug, Clone, PartialEq)]
 struct Frame {
@@ -35,8 +34,8 @@ pub struct SerialChain {
     dof: usize,
     coordinate: Vec<Option<usize>>,
     frame_of_coordinate: Vec<usize>,
-    /// The composite body of each coordinate's segment ([`MultibodyChain::segment_body`]).
-    segments: Vec<RigidBody>,
+    /// Each coordinate's segment ([`MultibodyChain::segments`]), assembled once.
+    segments: Vec<Segment>,
 }
 
 impl SerialChain {
@@ -69,11 +68,9 @@ impl SerialChain {
 }
 
 impl SerialChain {
-    /// Recomputes the stored segment bodies from the frames.
+    /// Reassembles the stored segments from the frames.
     fn combine_segments(&mut self) {
-        self.segments = (0..self.dof)
-            .map(|k| super::combine_segment(self, k))
-            .collect();
+        self.segments = (0..self.dof).map(|k| Segment::of_chain(self, k)).collect();
     }
 }
 
@@ -103,11 +100,8 @@ impl MultibodyChain for SerialChain {
         self.gravity
     }
     #[inline]
-    fn segment_body(&self, k: usize) -> Cow<'_, RigidBody> {
-        match self.segments.get(k) {
-            Some(b) => Cow::Borrowed(b),
-            None => Cow::Owned(RigidBody::massless()),
-        }
+    fn segments(&self) -> Option<&[Segment]> {
+        Some(&self.segments)
     }
     #[inline]
     fn dof(&self) -> usize {

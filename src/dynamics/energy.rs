@@ -1,9 +1,10 @@
 //! Kinetic energy $T(q,\dot q)$ and gravity potential $V_g(q)$.
 
-use super::{check_result, prepare};
+use super::link::{add_joint_motion, Placed};
+use super::{check_result, prepare, with_segments};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Result};
-use crate::kinematics::{forward_kinematics, propagate};
+use crate::kinematics::forward_kinematics;
 use crate::spatial::Motion;
 use crate::workspace::Workspace;
 
@@ -22,13 +23,18 @@ pub fn kinetic_energy<C: MultibodyChain + ?Sized>(
 ) -> Result<f64> {
     check_finite_slice("qd", qd, chain.dof())?;
     prepare(chain, ws, q)?;
-    let mut v = Motion::zero();
-    let mut t = 0.0;
-    // Segment by segment (the bodies before the first coordinate do not move).
-    for ((s, si), &qdk) in ws.subspace.iter().zip(&ws.inertia).zip(qd) {
-        (v, _) = propagate(v, Motion::zero(), *s, qdk, 0.0);
-        t += v.dot(si.mul_motion(v));
-    }
+    // Segment by segment, in their own frames (the bodies before the first coordinate do not
+    // move): v_k = X_k v_{k−1} + S_k q̇_k, T = ½ Σ v_k · I_k v_k.
+    let t = with_segments(chain, ws, |segments, ws| {
+        let mut v = Motion::zero();
+        let mut t = 0.0;
+        for (k, seg) in segments.iter().enumerate() {
+            let from_parent = Placed::new(seg, ws.sin_cos[k], q[k]).motion_from_parent(v);
+            v = add_joint_motion(seg, from_parent, qd[k]);
+            t += v.dot(seg.inertia.mul_motion(v));
+        }
+        t
+    });
     let t = 0.5 * t;
     check_result("kinetic energy", &[t])?;
     Ok(t)

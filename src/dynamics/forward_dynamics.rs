@@ -1,11 +1,11 @@
 //! Forward dynamics $\ddot q = A^{-1}(\tau - c - g)$ (paper, eq. 8–10) by the square-root-free
 //! Cholesky factorization $A = L D L^\mathsf{T}$.
 
-use super::mass_matrix::crba;
-use super::nonlinear_effects::nonlinear_effects_prepared;
-use super::{check_result, prepare};
+use super::check_result;
+use super::world_frame::{crba_world, nonlinear_effects_world, prepare_world};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Error, Result};
+use crate::kinematics::check_workspace_and_q;
 use crate::linalg::{ldlt_factor_into, ldlt_solve_in_place};
 use crate::workspace::Workspace;
 
@@ -50,7 +50,8 @@ pub fn forward_dynamics<C: MultibodyChain + ?Sized>(
             found: qdd.len(),
         });
     }
-    prepare(chain, ws, q)?;
+    check_workspace_and_q(chain, ws, q)?;
+    prepare_world(chain, ws, q);
     forward_dynamics_prepared(chain, ws, qd, tau, qdd)
 }
 
@@ -64,8 +65,8 @@ pub(crate) fn forward_dynamics_prepared<C: MultibodyChain + ?Sized>(
     tau: &[f64],
     qdd: &mut [f64],
 ) -> Result<()> {
-    crba(ws);
-    nonlinear_effects_prepared(chain, ws, qd);
+    crba_world(ws);
+    nonlinear_effects_world(chain, ws, qd);
     for ((x, t), b) in qdd.iter_mut().zip(tau).zip(&ws.bias) {
         *x = t - b;
     }

@@ -1,10 +1,11 @@
 //! The inertia matrix $A(q)$ by the composite-rigid-body algorithm (see the
 //! [module documentation](super)).
 
-use super::{check_result, prepare};
-use crate::chain::MultibodyChain;
+use super::link::{inertia_times_subspace, project, Placed};
+use super::{check_result, prepare, with_segments};
+use crate::chain::{MultibodyChain, Segment};
 use crate::error::Result;
-use crate::spatial::{Motion, SpatialInertia};
+use crate::spatial::SpatialInertia;
 use crate::workspace::Workspace;
 
 /// Computes the inertia matrix $A(q)$ (paper, eq. 4–5) into `ws`; read it with
@@ -31,44 +32,51 @@ pub fn mass_matrix<C: MultibodyChain + ?Sized>(
     q: &[f64],
 ) -> Result<()> {
     prepare(chain, ws, q)?;
-    crba(ws);
+    crba(chain, ws, q);
     check_result("mass matrix", &ws.mass)
 }
 
-/// The composite-rigid-body pass over the subspaces and segment inertias already in `ws`.
-pub(crate) fn crba(ws: &mut Workspace) {
-    let n = ws.dof;
-    let Workspace {
-        subspace,
-        inertia,
-        mass,
-        ..
-    } = ws;
-    // The excavator's size gets its own instance, fully unrolled (the size is a constant there).
-    if n == 6 {
-        crba_kernel(6, &subspace[..6], &inertia[..6], &mut mass[..36]);
-    } else {
-        crba_kernel(n, subspace, inertia, mass);
-    }
+/// The composite-rigid-body pass in the segments' own frames (after [`prepare`]: the joint
+/// sines and cosines are in `ws`).
+pub(crate) fn crba<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace, q: &[f64]) {
+    with_segments(chain, ws, |segments, ws| {
+        let n = ws.dof;
+        let Workspace { sin_cos, mass, .. } = ws;
+        // The excavator's size gets its own instance, fully unrolled (the size is a constant).
+        if n == 6 {
+            crba_kernel(&segments[..6], &sin_cos[..6], &q[..6], &mut mass[..36]);
+        } else {
+            crba_kernel(segments, sin_cos, q, mass);
+        }
+    });
 }
 
-/// Column `k` of $A$ (and row `k`, by symmetry): the composite inertia of segments `k..n` moving
-/// with $S_k$, projected on $S_0 \dots S_k$.
+/// Column `k` of $A$ (and row `k`, by symmetry): the composite inertia of segments `k..n` in
+/// frame `k` moving with $S_k$, its momentum carried back to each frame `j < k` and projected
+/// on $S_j$.
 #[inline(always)]
-fn crba_kernel(n: usize, subspace: &[Motion], inertia: &[SpatialInertia], mass: &mut [f64]) {
+fn crba_kernel(segments: &[Segment], sin_cos: &[(f64, f64)], q: &[f64], mass: &mut [f64]) {
+    let n = segments.len();
     let mut composite = SpatialInertia::zero();
     for k in (0..n).rev() {
-        // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
+        let seg = &segments[k];
+        // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep);
+        // `composite` already holds segments `k + 1..n` in frame `k`.
         composite = if k + 1 == n {
-            inertia[k]
+            seg.inertia
         } else {
-            composite.add(&inertia[k])
+            composite.add(&seg.inertia)
         };
-        let f = composite.mul_motion(subspace[k]);
-        for (j, s) in subspace[..=k].iter().enumerate() {
-            let x = s.dot(f);
+        let mut f = inertia_times_subspace(seg, &composite);
+        mass[k * n + k] = project(seg, f);
+        for j in (0..k).rev() {
+            f = Placed::new(&segments[j + 1], sin_cos[j + 1], q[j + 1]).wrench_to_parent(f);
+            let x = project(&segments[j], f);
             mass[k * n + j] = x;
             mass[j * n + k] = x;
+        }
+        if k > 0 {
+            composite = Placed::new(seg, sin_cos[k], q[k]).inertia_to_parent(&composite);
         }
     }
 }

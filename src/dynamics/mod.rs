@@ -24,42 +24,56 @@
 //! $\ddot q = A^{-1}(\tau - c - g)$.
 //!
 //! ## Algorithms
-//! All quantities are spatial vectors at the world origin in world axes (see
-//! [`kinematics`](crate::kinematics) for the recursion of velocities and accelerations), which
-//! makes each algorithm a pair of short loops, parents first. The loops run over *segments*, not
-//! frames: coordinate $k$'s segment is its frame and the fixed frames after it, which share one
-//! motion, so their bodies act as one
-//! ([`MultibodyChain::segment_body`], combined once
-//! when a [`SerialChain`](crate::chain::SerialChain) is built); bodies before the first
-//! coordinate never move and drop out. Below, "body $b$" is a segment:
+//! The algorithms run over *segments*, not frames: coordinate $k$'s segment is its frame and the
+//! fixed frames after it, which share one motion, so their bodies act as one
+//! ([`MultibodyChain::segments`], assembled once when a
+//! [`SerialChain`](crate::chain::SerialChain) is built); bodies before the first coordinate
+//! never move and drop out. In [`mass_matrix`], [`rnea`], [`nonlinear_effects`] and
+//! [`kinetic_energy`] each segment's quantities are spatial vectors at its own frame's origin in
+//! its own axes (Featherstone,
+//! *Rigid Body Dynamics Algorithms*, 2008, ch. 2 and 5–6): there its body's spatial inertia
+//! $I_k$ and its joint's motion subspace $S_k$ are constants, and only the segment-to-parent
+//! transforms ${}^{k-1}X_k(q_k)$ (a rotation about, or a shift along, one axis, then the fixed
+//! offset) depend on $q$. No world placement is needed. Below, "body $b$" is a segment:
 //! - [`mass_matrix`]: the composite-rigid-body algorithm. Body $b$ moves only with the
-//!   coordinates of frames $\le b$, so column $j$ of $A$ is the momentum of the composite body of
-//!   all frames $\ge j$ moving with joint $j$'s motion subspace $S_j$,
-//!   $A_{ij} = S_i^\mathsf{T} \big(\sum_{b \ge j} I_b\big) S_j$ for $i \le j$. This is the energy
-//!   assembly above reorganised (a test checks it against that formula built from the body
-//!   Jacobians).
+//!   coordinates $\le b$, so column $j$ of $A$ is the momentum of the composite body of all
+//!   segments $\ge j$ moving with joint $j$'s motion subspace,
+//!   $A_{ij} = S_i^\mathsf{T}\, {}^{i}X_j^{*} \big(I^c_j S_j\big)$ for $i \le j$, with
+//!   $I^c_j = I_j + {}^{j}X_{j+1}^{*} I^c_{j+1} {}^{j+1}X_j$. This is the energy assembly above
+//!   reorganised (a test checks it against that formula built from the body Jacobians).
 //! - [`rnea`]: recursive Newton–Euler inverse dynamics $\tau = A\ddot q + c + g$. Gravity enters
-//!   as a base acceleration $-g$; each body's wrench is $W_b = I_b a_b + v_b \times^* I_b v_b$;
-//!   $\tau_j = S_j^\mathsf{T} \sum_{b \ge j} W_b$.
+//!   as a world acceleration $-g$; $v_k = {}^kX_{k-1} v_{k-1} + S_k\dot q_k$,
+//!   $a_k = {}^kX_{k-1} a_{k-1} + S_k\ddot q_k + v_k \times S_k \dot q_k$; each body's wrench is
+//!   $W_k = I_k a_k + v_k \times^* I_k v_k$; $\tau_k = S_k^\mathsf{T} F_k$ with
+//!   $F_k = W_k + {}^{k}X_{k+1}^{*} F_{k+1}$.
 //! - [`nonlinear_effects`]: $c + g$ = `rnea` with $\ddot q = 0$ (exact, no differencing).
-//! - [`forward_dynamics`]: $A$ and $c + g$ as above, then a hand-written square-root-free
-//!   Cholesky factorization $A = L D L^\mathsf{T}$ ([`linalg`](crate::linalg)) on the
-//!   workspace's flat storage.
+//! - [`forward_dynamics`]: $A$ and $c + g$ by the same two algorithms with every quantity in
+//!   world axes at the world origin, on one forward-kinematics pass (the placements the force
+//!   elements of a [`MechanicalSystem`](crate::system::MechanicalSystem) need as well; there
+//!   the motion subspaces need no transforms and the composite inertias are plain sums), then a
+//!   hand-written square-root-free Cholesky factorization $A = L D L^\mathsf{T}$
+//!   ([`linalg`](crate::linalg)) on the workspace's flat storage. A test checks that both
+//!   implementations give the same $A$ and $c + g$.
 //! - [`kinetic_energy`], [`gravity_potential`]: $T$ and $V_g$.
 //!
-//! Every function validates its inputs, runs the forward kinematics for the given `q` itself,
-//! allocates nothing, and reports a result that overflowed as an error.
+//! Every function validates its inputs, does its own kinematics for the given `q`, allocates
+//! nothing, and reports a result that overflowed as an error.
 //!
-//! Accuracy: spatial inertias about the world origin contain terms of size $m \lVert c\rVert^2$
-//! that cancel in $A$; the relative rounding error grows like $(d/\ell)^2\,\varepsilon$ for a
-//! machine of size $\ell$ at distance $d$ from the world origin (Pinocchio's world-frame CRBA
-//! shares this). Keep the world origin near the machine, as the paper does ($O = O_1$).
+//! Accuracy: each segment's inertia is taken about its own joint frame's origin, next to the
+//! body, so the terms $m\lVert c\rVert^2$ that cancel in $A$ stay of the size of the machine's
+//! links, wherever the machine stands in the world. The world-frame passes of
+//! [`forward_dynamics`] take them about the world origin, where the relative rounding error
+//! grows like $(d/\ell)^2\,\varepsilon$ for a machine of size $\ell$ at distance $d$ (Pinocchio's
+//! world-frame CRBA shares this): keep the world origin near the machine, as the paper does
+//! ($O = O_1$).
 
 mod energy;
 mod forward_dynamics;
+mod link;
 mod mass_matrix;
 mod nonlinear_effects;
 mod rnea;
+mod world_frame;
 
 pub use energy::{gravity_potential, kinetic_energy};
 pub(crate) use forward_dynamics::forward_dynamics_prepared;
@@ -67,11 +81,11 @@ pub use forward_dynamics::{forward_dynamics, solve_mass_matrix};
 pub use mass_matrix::mass_matrix;
 pub use nonlinear_effects::nonlinear_effects;
 pub use rnea::rnea;
+pub(crate) use world_frame::prepare_world;
 
-use crate::chain::MultibodyChain;
+use crate::chain::{MultibodyChain, Segment};
 use crate::error::{check_finite_slice, Result};
-use crate::kinematics::{check_workspace_and_q, forward_kinematics_with};
-use crate::spatial::SpatialInertia;
+use crate::kinematics::{check_workspace_and_q, joint_sin_cos};
 use crate::workspace::Workspace;
 
 /// A result that overflowed (for example from absurdly large velocities) is an error, not a NaN
@@ -86,33 +100,45 @@ pub(crate) fn check_result(what: &'static str, values: &[f64]) -> Result<()> {
     }
 }
 
-/// Checks the workspace and `q`, then runs forward kinematics and fills the motion subspaces
-/// and the world spatial inertias of the segments.
+/// Checks the workspace and `q`, then writes the sines and cosines of the revolute
+/// coordinates into `ws` (the only trigonometry the local-frame algorithms need).
 pub(crate) fn prepare<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &mut Workspace,
     q: &[f64],
 ) -> Result<()> {
     check_workspace_and_q(chain, ws, q)?;
-    prepare_unchecked(chain, ws, q);
+    joint_sin_cos(chain, ws, q);
     Ok(())
 }
 
-/// [`prepare`] without the checks: the caller has validated `ws` against `chain` and `q`
-/// (length and finiteness). Leaves in `ws` everything
-/// [`forward_kinematics`](crate::kinematics::forward_kinematics) leaves, so the force elements
-/// can read it too.
-pub(crate) fn prepare_unchecked<C: MultibodyChain + ?Sized>(
+/// Runs `f` on the chain's segments: the ones it stores, or, for a chain that stores none (or a
+/// slice of the wrong length), the ones assembled into the workspace for this call. (One call
+/// site of `f`: two would inline the pass twice, which measurably slows it.)
+#[inline(always)]
+pub(crate) fn with_segments<C: MultibodyChain + ?Sized, R>(
     chain: &C,
     ws: &mut Workspace,
-    q: &[f64],
-) {
-    // Out of `ws` for the pass (a `Vec` move, no allocation); the bodies before the first
-    // coordinate never move and are left out.
-    let mut inertia = core::mem::take(&mut ws.inertia);
-    forward_kinematics_with(chain, ws, q, |k, world_t_frame, _| {
-        // Massless segments give the zero inertia (`from_body` tests for them).
-        inertia[k] = SpatialInertia::from_body(&chain.segment_body(k), world_t_frame);
-    });
-    ws.inertia = inertia;
+    f: impl FnOnce(&[Segment], &mut Workspace) -> R,
+) -> R {
+    // Out of `ws` for the call (a `Vec` move, no allocation).
+    let mut assembled = core::mem::take(&mut ws.segments);
+    let segments = match chain.segments() {
+        Some(stored) if stored.len() == ws.dof => stored,
+        _ => {
+            assemble_segments(chain, &mut assembled);
+            &assembled
+        }
+    };
+    let r = f(segments, ws);
+    ws.segments = assembled;
+    r
+}
+
+/// The segments of a chain that stores none.
+#[cold]
+fn assemble_segments<C: MultibodyChain + ?Sized>(chain: &C, out: &mut [Segment]) {
+    for (k, s) in out.iter_mut().enumerate() {
+        *s = Segment::of_chain(chain, k);
+    }
 }

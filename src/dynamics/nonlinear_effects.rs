@@ -22,15 +22,6 @@ pub fn nonlinear_effects<C: MultibodyChain + ?Sized>(
 ) -> Result<()> {
     check_finite_slice("qd", qd, chain.dof())?;
     prepare(chain, ws, q)?;
-    rnea_pass(chain, ws, qd, None, None);
+    rnea_pass(chain, ws, q, qd, None, None);
     check_result("nonlinear effects", &ws.bias)
-}
-
-/// `c + g` into `ws.bias` after [`prepare`](super::prepare) (kinematics and segment inertias).
-pub(crate) fn nonlinear_effects_prepared<C: MultibodyChain + ?Sized>(
-    chain: &C,
-    ws: &mut Workspace,
-    qd: &[f64],
-) {
-    rnea_pass(chain, ws, qd, None, None);
 }

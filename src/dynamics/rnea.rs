@@ -1,11 +1,11 @@
 //! Inverse dynamics by the recursive Newton–Euler algorithm (see the
 //! [module documentation](super)).
 
-use super::{check_result, prepare};
-use crate::chain::MultibodyChain;
+use super::link::{add_joint_motion, cross_joint_motion, project, Placed};
+use super::{check_result, prepare, with_segments};
+use crate::chain::{MultibodyChain, Segment};
 use crate::error::{check_finite_slice, Error, Result};
-use crate::kinematics::{propagate, propagate_bias};
-use crate::spatial::{Motion, SpatialInertia, Vec3, Wrench};
+use crate::spatial::{Motion, Vec3, Wrench};
 use crate::workspace::Workspace;
 
 /// Inverse dynamics: the generalized forces $\tau = A(q)\ddot q + c(q,\dot q) + g(q)$ that
@@ -34,92 +34,90 @@ pub fn rnea<C: MultibodyChain + ?Sized>(
         });
     }
     prepare(chain, ws, q)?;
-    rnea_pass(chain, ws, qd, Some(qdd), Some(tau));
+    rnea_pass(chain, ws, q, qd, Some(qdd), Some(tau));
     check_result("tau (result)", tau)
 }
 
-/// The two Newton–Euler passes over the kinematics and segment inertias in `ws` (after
-/// [`prepare`]); `qdd = None` means zero; `tau = None` writes into `ws.bias`.
+/// The two Newton–Euler passes in the segments' own frames (after [`prepare`]: the joint sines
+/// and cosines are in `ws`); `qdd = None` means zero; `tau = None` writes into `ws.bias`.
 #[inline]
 pub(crate) fn rnea_pass<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &mut Workspace,
+    q: &[f64],
     qd: &[f64],
     qdd: Option<&[f64]>,
     tau: Option<&mut [f64]>,
 ) {
     let gravity = chain.gravity();
-    let Workspace {
-        subspace,
-        inertia,
-        wrench,
-        bias,
-        ..
-    } = ws;
-    let tau = tau.unwrap_or(bias);
-    let n = tau.len();
-    // The excavator's size gets its own instance, fully unrolled (the size is a constant there).
-    if n == 6 {
-        let qdd = qdd.map(|x| &x[..6]);
-        rnea_kernel(
-            6,
-            &subspace[..6],
-            &inertia[..6],
-            &mut wrench[..6],
-            &qd[..6],
-            qdd,
-            gravity,
-            tau,
-        );
-    } else {
-        rnea_kernel(n, subspace, inertia, wrench, qd, qdd, gravity, tau);
-    }
+    with_segments(chain, ws, |segments, ws| {
+        let Workspace {
+            sin_cos,
+            wrench,
+            bias,
+            ..
+        } = ws;
+        let tau = tau.unwrap_or(bias);
+        // The excavator's size gets its own instance, fully unrolled (the size is a constant).
+        if tau.len() == 6 {
+            let qdd = qdd.map(|x| &x[..6]);
+            let (sc, w) = (&sin_cos[..6], &mut wrench[..6]);
+            rnea_kernel(&segments[..6], gravity, sc, &q[..6], &qd[..6], qdd, w, tau);
+        } else {
+            rnea_kernel(segments, gravity, sin_cos, q, qd, qdd, wrench, tau);
+        }
+    });
 }
 
-/// The two Newton–Euler sweeps over the `n` segments.
+/// The two Newton–Euler sweeps over the segments.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn rnea_kernel(
-    n: usize,
-    subspace: &[Motion],
-    inertia: &[SpatialInertia],
-    wrench: &mut [Wrench],
+    segments: &[Segment],
+    gravity: Vec3,
+    sin_cos: &[(f64, f64)],
+    q: &[f64],
     qd: &[f64],
     qdd: Option<&[f64]>,
-    gravity: Vec3,
+    wrench: &mut [Wrench],
     tau: &mut [f64],
 ) {
-    // Forward: velocities and accelerations, base accelerating at −g (gravity as an inertial
-    // force), and each segment's wrench.
+    let n = segments.len();
+    // Forward: velocities and accelerations, the world accelerating at −g (gravity as an
+    // inertial force), and each segment's wrench.
     let mut v = Motion::zero();
     let mut a = Motion::new(Vec3::zeros(), -gravity);
     for k in 0..n {
-        (v, a) = if k == 0 {
+        let seg = &segments[k];
+        let placed = Placed::new(seg, sin_cos[k], q[k]);
+        a = placed.motion_from_parent(a);
+        if k == 0 {
             // From rest: v = S q̇ and v × S q̇ = 0 exactly (equal products cancel).
-            let s = subspace[0];
-            let v = s.scale(qd[0]);
-            match qdd {
-                Some(x) => (v, a.add(s.scale(x[0]))),
-                None => (v, a),
-            }
+            v = add_joint_motion(seg, Motion::zero(), qd[k]);
         } else {
-            match qdd {
-                Some(x) => propagate(v, a, subspace[k], qd[k], x[k]),
-                None => propagate_bias(v, a, subspace[k], qd[k]),
-            }
-        };
+            v = add_joint_motion(seg, placed.motion_from_parent(v), qd[k]);
+            a = a.add(cross_joint_motion(seg, v, qd[k]));
+        }
+        if let Some(x) = qdd {
+            a = add_joint_motion(seg, a, x[k]);
+        }
         // Each segment's wrench I a + v ×* I v.
-        let si = &inertia[k];
+        let si = &seg.inertia;
         wrench[k] = if si.massless {
             Wrench::zero()
         } else {
             si.mul_motion(a).add(v.cross_force(si.mul_motion(v)))
         };
     }
-    // Backward: the wrench transmitted across each joint, projected on its subspace.
+    // Backward: the wrench transmitted across each joint, projected on its subspace, then
+    // carried to the parent's frame.
     let mut total = Wrench::zero();
     for k in (0..n).rev() {
+        let seg = &segments[k];
         total = total.add(wrench[k]);
-        tau[k] = subspace[k].dot(total);
+        tau[k] = project(seg, total);
+        if k > 0 {
+            total = Placed::new(seg, sin_cos[k], q[k]).wrench_to_parent(total);
+        }
     }
 }

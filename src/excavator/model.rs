@@ -293,8 +293,8 @@ impl MultibodyChain for Excavator {
         self.chain().gravity()
     }
     #[inline]
-    fn segment_body(&self, k: usize) -> std::borrow::Cow<'_, RigidBody> {
-        self.chain().segment_body(k)
+    fn segments(&self) -> Option<&[crate::chain::Segment]> {
+        self.chain().segments()
     }
     #[inline]
     fn dof(&self) -> usize {

@@ -31,20 +31,10 @@ pub(crate) fn joint_subspace(kind: JointKind, axis_world: Vec3, origin: Vec3) ->
 
 /// One step of the velocity/acceleration recursion across a moving joint with subspace `s`.
 #[inline(always)]
-pub(crate) fn propagate(v: Motion, a: Motion, s: Motion, qd: f64, qdd: f64) -> (Motion, Motion) {
+fn propagate(v: Motion, a: Motion, s: Motion, qd: f64, qdd: f64) -> (Motion, Motion) {
     let sqd = s.scale(qd);
     let v = v.add(sqd);
     let a = a.add(s.scale(qdd)).add(v.cross(sqd));
-    (v, a)
-}
-
-/// [`propagate`] with $\ddot q = 0$ (the Newton–Euler pass of the nonlinear effects): skips the
-/// `s·0` term, which the compiler may not drop (IEEE `0·x` is not `0` for every `x`).
-#[inline(always)]
-pub(crate) fn propagate_bias(v: Motion, a: Motion, s: Motion, qd: f64) -> (Motion, Motion) {
-    let sqd = s.scale(qd);
-    let v = v.add(sqd);
-    let a = a.add(v.cross(sqd));
     (v, a)
 }
 

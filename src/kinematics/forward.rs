@@ -3,7 +3,7 @@
 use super::acceleration::joint_subspace;
 use crate::chain::{Joint, JointKind, MultibodyChain};
 use crate::error::{check_finite_slice, Error, Result};
-use crate::spatial::{rot_axis_sin_cos, sin_cos, Mat3, Motion, Transform, Vec3};
+use crate::spatial::{rot_axis_sin_cos, sin_cos, Mat3, Transform, Vec3};
 use crate::workspace::Workspace;
 use num_traits::Float;
 
@@ -69,25 +69,26 @@ pub fn forward_kinematics<C: MultibodyChain + ?Sized>(
 }
 
 /// [`forward_kinematics`] without the checks (the caller has validated `q` and `ws`). Also
-/// writes the joints' motion subspaces (for [`add_projected_point_jacobian`]).
+/// writes the joints' motion subspaces (for [`add_projected_point_jacobian`]) and the joint
+/// sines and cosines (for the dynamics).
 pub(crate) fn forward_kinematics_unchecked<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &mut Workspace,
     q: &[f64],
 ) {
-    forward_kinematics_with(chain, ws, q, |_, _, _| {});
+    forward_kinematics_with(chain, ws, q, |_, _| {});
 }
 
-/// [`forward_kinematics_unchecked`] that also hands each coordinate `k`'s frame placement and
-/// motion subspace to `at_coordinate(k, world_t_frame, subspace)` as they are formed, so that
-/// per-segment work runs in the same pass (on values still in registers: reading back what was
-/// just stored stalls store forwarding).
+/// [`forward_kinematics_unchecked`] that also hands each coordinate `k`'s frame placement to
+/// `at_coordinate(k, world_t_frame)` as it is formed, so that per-segment work runs in the same
+/// pass (on values still in registers: reading back what was just stored stalls store
+/// forwarding).
 #[inline(always)]
 pub(crate) fn forward_kinematics_with<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &mut Workspace,
     q: &[f64],
-    mut at_coordinate: impl FnMut(usize, &Transform, Motion),
+    mut at_coordinate: impl FnMut(usize, &Transform),
 ) {
     joint_sin_cos(chain, ws, q);
     let Workspace {
@@ -109,9 +110,8 @@ pub(crate) fn forward_kinematics_with<C: MultibodyChain + ?Sized>(
         let axis = frame_step(chain, i, &mut placement, q, sin_cos, &mut k);
         let world_t_i = placement.to_transform();
         if let Some(k) = *c {
-            let s = joint_subspace(chain.joint(i).kind, axis, world_t_i.translation);
-            subspace[k] = s;
-            at_coordinate(k, &world_t_i, s);
+            subspace[k] = joint_subspace(chain.joint(i).kind, axis, world_t_i.translation);
+            at_coordinate(k, &world_t_i);
         }
         *a = axis;
         *t = world_t_i;

@@ -21,10 +21,9 @@ mod hessian;
 mod point_motion;
 
 pub use acceleration::{frame_angular_motion, point_acceleration_bias};
-pub(crate) use acceleration::{propagate, propagate_bias};
 pub(crate) use forward::{
     add_projected_point_jacobian, chain_placements, check_workspace, check_workspace_and_q,
-    forward_kinematics_with,
+    forward_kinematics_with, joint_sin_cos,
 };
 
 pub use forward::{

@@ -18,6 +18,8 @@ mod transform;
 mod trig;
 mod vec3;
 
+mod axis;
+pub(crate) use axis::Axis;
 pub use mat3::{rot_axis, rot_axis_sin_cos, rot_x, rot_y, rot_z, Mat3};
 pub(crate) use spatial_vector::{Motion, SpatialInertia, Wrench};
 pub use transform::Transform;

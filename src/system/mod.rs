@@ -157,13 +157,13 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         forward_kinematics(&self.chain, &mut ws.dynamics, q)
     }
 
-    /// Checks `ws` and `q`, then runs the dynamics' kinematic pass at `q` (placements and joint
-    /// axes for the elements, plus the motion subspaces and world inertias for the dynamics):
-    /// one pass serves both.
+    /// Checks `ws` and `q`, then runs the world-frame dynamics' kinematic pass at `q`
+    /// (placements and joint axes for the elements, plus the motion subspaces and world inertias
+    /// for the dynamics): one pass serves both.
     fn prepare_dynamics(&self, ws: &mut SystemWorkspace, q: &[f64]) -> Result<()> {
         self.check_workspace_and_q(ws, q)?;
         check_workspace(&self.chain, &ws.dynamics)?;
-        crate::dynamics::prepare_unchecked(&self.chain, &mut ws.dynamics, q);
+        crate::dynamics::prepare_world(&self.chain, &mut ws.dynamics, q);
         Ok(())
     }
 

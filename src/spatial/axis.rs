@@ -1,0 +1,240 @@
+//! Rotations about a joint axis applied to vectors and spatial inertias, with the short form for
+//! an axis along a coordinate axis.
+//!
+//! A rotation by the angle with sine $s$ and cosine $c$ about the coordinate axis $n$ changes
+//! only the two components $(i, j)$ that follow $n$ cyclically (x: (y, z), y: (z, x), z: (x, y)):
+//! $v_i' = c v_i - s v_j$, $v_j' = s v_i + c v_j$. On a symmetric tensor $I' = R I R^\mathsf{T}$
+//! it leaves $I_{nn}$, turns $(I_{ni}, I_{nj})$ like a vector and the $(i, j)$ block by the
+//! double angle ($C = c^2 - s^2$, $S = 2cs$, $\mu, \delta = (I_{ii} \pm I_{jj})/2$):
+//! $I_{ii}' = \mu + C\delta - S I_{ij}$, $I_{jj}' = \mu - C\delta + S I_{ij}$,
+//! $I_{ij}' = S\delta + C I_{ij}$.
+
+use super::{rot_axis_sin_cos, Mat3, SpatialInertia, Vec3};
+
+/// A joint axis: one of the frame's coordinate axes, or any other unit vector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Axis {
+    /// The x axis.
+    X,
+    /// The y axis.
+    Y,
+    /// The z axis.
+    Z,
+    /// Any other unit vector.
+    Other(Vec3),
+}
+
+/// Index of the entry `(a, b)` of a symmetric tensor stored as `[xx, yy, zz, xy, xz, yz]`.
+#[inline(always)]
+const fn sym(a: usize, b: usize) -> usize {
+    match (a, b) {
+        (0, 0) => 0,
+        (1, 1) => 1,
+        (2, 2) => 2,
+        (0, 1) | (1, 0) => 3,
+        (0, 2) | (2, 0) => 4,
+        _ => 5,
+    }
+}
+
+/// `R I Rᵀ` of a symmetric tensor for the rotation about coordinate axis `n`.
+#[inline(always)]
+fn turn_tensor(t: [f64; 6], n: usize, [i, j]: [usize; 2], s: f64, c: f64) -> [f64; 6] {
+    let (ii, jj, ij) = (t[sym(i, i)], t[sym(j, j)], t[sym(i, j)]);
+    let (ni, nj) = (t[sym(n, i)], t[sym(n, j)]);
+    let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+    let (mean, half) = (0.5 * (ii + jj), 0.5 * (ii - jj));
+    let (a, b) = (c2 * half - s2 * ij, s2 * half + c2 * ij);
+    let mut out = t;
+    out[sym(i, i)] = mean + a;
+    out[sym(j, j)] = mean - a;
+    out[sym(i, j)] = b;
+    out[sym(n, i)] = c * ni - s * nj;
+    out[sym(n, j)] = s * ni + c * nj;
+    out
+}
+
+impl Axis {
+    /// Classifies a unit vector (exact comparison: an axis given as `unit_y()` takes the short
+    /// form, a computed one that differs in the last bit the general form, equally exact).
+    pub(crate) fn classify(a: Vec3) -> Self {
+        if a == Vec3::unit_x() {
+            Axis::X
+        } else if a == Vec3::unit_y() {
+            Axis::Y
+        } else if a == Vec3::unit_z() {
+            Axis::Z
+        } else {
+            Axis::Other(a)
+        }
+    }
+
+    /// The axis as a vector.
+    #[inline(always)]
+    pub(crate) fn vector(self) -> Vec3 {
+        match self {
+            Axis::X => Vec3::unit_x(),
+            Axis::Y => Vec3::unit_y(),
+            Axis::Z => Vec3::unit_z(),
+            Axis::Other(a) => a,
+        }
+    }
+
+    /// `v + x a`.
+    #[inline(always)]
+    pub(crate) fn add_scaled(self, v: Vec3, x: f64) -> Vec3 {
+        match self {
+            Axis::X => Vec3::new(v.x + x, v.y, v.z),
+            Axis::Y => Vec3::new(v.x, v.y + x, v.z),
+            Axis::Z => Vec3::new(v.x, v.y, v.z + x),
+            Axis::Other(a) => v + a.scale(x),
+        }
+    }
+
+    /// `v × (x a)`.
+    #[inline(always)]
+    pub(crate) fn cross_scaled(self, v: Vec3, x: f64) -> Vec3 {
+        match self {
+            Axis::X => Vec3::new(0.0, v.z * x, -(v.y * x)),
+            Axis::Y => Vec3::new(-(v.z * x), 0.0, v.x * x),
+            Axis::Z => Vec3::new(v.y * x, -(v.x * x), 0.0),
+            Axis::Other(a) => v.cross(a.scale(x)),
+        }
+    }
+
+    /// `R v`, `R` the rotation about the axis by the angle with sine `s` and cosine `c`.
+    #[inline(always)]
+    pub(crate) fn rotate(self, v: Vec3, s: f64, c: f64) -> Vec3 {
+        match self {
+            Axis::X => Vec3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z),
+            Axis::Y => Vec3::new(s * v.z + c * v.x, v.y, c * v.z - s * v.x),
+            Axis::Z => Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z),
+            Axis::Other(a) => rot_axis_sin_cos(a, s, c).mul_vec(v),
+        }
+    }
+
+    /// `Rᵀ v` (the rotation by the opposite angle).
+    #[inline(always)]
+    pub(crate) fn unrotate(self, v: Vec3, s: f64, c: f64) -> Vec3 {
+        self.rotate(v, -s, c)
+    }
+
+    /// The spatial inertia `si` (about the frame origin, which lies on the axis) seen from the
+    /// frame rotated by `R`: first moment `R h`, rotational inertia `R I Rᵀ`.
+    #[inline(always)]
+    pub(crate) fn rotate_inertia(self, si: &SpatialInertia, s: f64, c: f64) -> SpatialInertia {
+        let t = si.inertia_origin;
+        let inertia_origin = match self {
+            Axis::X => turn_tensor(t, 0, [1, 2], s, c),
+            Axis::Y => turn_tensor(t, 1, [2, 0], s, c),
+            Axis::Z => turn_tensor(t, 2, [0, 1], s, c),
+            Axis::Other(a) => return si.rotated(&rot_axis_sin_cos(a, s, c)),
+        };
+        SpatialInertia {
+            first_moment: self.rotate(si.first_moment, s, c),
+            inertia_origin,
+            ..*si
+        }
+    }
+}
+
+impl SpatialInertia {
+    /// The same inertia in axes rotated by `r` (first moment `R h`, rotational inertia
+    /// `R I Rᵀ`, about the same point).
+    #[inline]
+    pub(crate) fn rotated(&self, r: &Mat3) -> SpatialInertia {
+        let [xx, yy, zz, xy, xz, yz] = self.inertia_origin;
+        let i = Mat3::from_rows([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]);
+        let ri = r.mul_mat(&i);
+        let e = |a: usize, b: usize| {
+            ri.m[a][0] * r.m[b][0] + ri.m[a][1] * r.m[b][1] + ri.m[a][2] * r.m[b][2]
+        };
+        SpatialInertia {
+            first_moment: r.mul_vec(self.first_moment),
+            inertia_origin: [e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2)],
+            ..*self
+        }
+    }
+
+    /// The same inertia about a point from which the current reference point lies at `r`
+    /// (same axes): $h' = h + m r$ and, with $u = h + \tfrac m2 r$,
+    /// $I' = I + 2 (r\cdot u) E - (r u^\mathsf{T} + u r^\mathsf{T})$ (the parallel-axis theorem
+    /// for a reference point that is not the mass centre).
+    #[inline]
+    pub(crate) fn shifted(&self, r: Vec3) -> SpatialInertia {
+        let h = self.first_moment;
+        let u = h + r.scale(0.5 * self.mass);
+        let [xx, yy, zz, xy, xz, yz] = self.inertia_origin;
+        let (ux, uy, uz) = (r.x * u.x, r.y * u.y, r.z * u.z);
+        SpatialInertia {
+            first_moment: h + r.scale(self.mass),
+            inertia_origin: [
+                xx + 2.0 * (uy + uz),
+                yy + 2.0 * (ux + uz),
+                zz + 2.0 * (ux + uy),
+                xy - (r.x * u.y + u.x * r.y),
+                xz - (r.x * u.z + u.x * r.z),
+                yz - (r.y * u.z + u.y * r.z),
+            ],
+            ..*self
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chain::RigidBody;
+    use crate::spatial::{rot_axis, Transform};
+
+    fn body() -> RigidBody {
+        RigidBody::new(
+            3.0,
+            Vec3::new(0.4, -0.2, 0.7),
+            Mat3::from_rows([[0.5, 0.02, -0.03], [0.02, 0.4, 0.01], [-0.03, 0.01, 0.3]]),
+        )
+    }
+
+    fn close(a: &SpatialInertia, b: &SpatialInertia) {
+        let d = (a.first_moment - b.first_moment).norm().max(
+            a.inertia_origin
+                .iter()
+                .zip(&b.inertia_origin)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max),
+        );
+        assert!(d < 1e-14, "{a:?} vs {b:?}");
+        assert_eq!(a.mass, b.mass);
+    }
+
+    /// The short forms against the spatial inertia of the body placed by the full rotation
+    /// matrix (an independent construction: `RigidBody::transformed` and `from_body`).
+    #[test]
+    fn axis_rotations_match_the_rotation_matrix() {
+        let si = SpatialInertia::from_body(&body(), &Transform::identity());
+        let other = Vec3::new(0.3, -0.5, 0.8).scale(1.0 / 0.98_f64.sqrt());
+        for axis in [Vec3::unit_x(), Vec3::unit_y(), Vec3::unit_z(), other] {
+            for angle in [0.7, -2.3, 3.1] {
+                let (s, c) = f64::sin_cos(angle);
+                let r = rot_axis(axis, angle);
+                let a = Axis::classify(axis);
+                let v = Vec3::new(0.3, -1.1, 0.6);
+                assert!((a.rotate(v, s, c) - r.mul_vec(v)).norm() < 1e-15);
+                assert!((a.unrotate(v, s, c) - r.tr_mul_vec(v)).norm() < 1e-15);
+                let reference = SpatialInertia::from_body(&body(), &Transform::from_rotation(r));
+                close(&a.rotate_inertia(&si, s, c), &reference);
+                close(&si.rotated(&r), &reference);
+            }
+        }
+    }
+
+    /// The shift against the body moved by a translation (parallel-axis theorem in
+    /// `from_body`).
+    #[test]
+    fn shift_matches_the_translated_body() {
+        let si = SpatialInertia::from_body(&body(), &Transform::identity());
+        let r = Vec3::new(-0.8, 1.7, 0.25);
+        let reference = SpatialInertia::from_body(&body(), &Transform::from_translation(r));
+        close(&si.shifted(r), &reference);
+    }
+}
