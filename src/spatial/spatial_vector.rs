@@ -114,7 +114,7 @@ impl Wrench {
 
 impl SpatialInertia {
     /// The spatial inertia of `body`, carried by a frame placed at `world_t_frame`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn from_body(body: &RigidBody, world_t_frame: &Transform) -> Self {
         let m = body.mass;
         if body.is_massless() {
