@@ -42,7 +42,7 @@ impl<'a> Placed<'a> {
                 n = a.rotate(n, self.s, self.c);
                 f = a.rotate(f, self.s, self.c);
             }
-            JointShape::Prismatic(a) => n += a.vector().scale(self.q).cross(f),
+            JointShape::Prismatic(a) => n += a.cross_scaled(f, -self.q), // (q a) × f
         }
         if let Some(r) = &link.rotation {
             n = r.mul_vec(n);
@@ -71,7 +71,7 @@ impl<'a> Placed<'a> {
                 w = a.unrotate(w, self.s, self.c);
                 v = a.unrotate(v, self.s, self.c);
             }
-            JointShape::Prismatic(a) => v += w.cross(a.vector().scale(self.q)),
+            JointShape::Prismatic(a) => v += a.cross_scaled(w, self.q), // ω × (q a)
         }
         Motion::new(w, v)
     }
@@ -116,10 +116,26 @@ pub(crate) fn project(seg: &Segment, w: Wrench) -> f64 {
 }
 
 /// $I S$: the momentum of the inertia `si` moving with segment `seg`'s motion subspace (both in
-/// its frame): $(I_O a, a \times h)$ for a revolute joint, $(h \times a, m a)$ for a prismatic one.
+/// its frame): $(I_O a, a \times h)$ for a revolute joint, $(h \times a, m a)$ for a prismatic one
+/// (a column of $I_O$ and two components of $h$ when $a$ is a coordinate axis).
 #[inline(always)]
 pub(crate) fn inertia_times_subspace(seg: &Segment, si: &SpatialInertia) -> Wrench {
-    si.mul_motion(subspace(seg))
+    let [xx, yy, zz, xy, xz, yz] = si.inertia_origin;
+    let h = si.first_moment;
+    match seg.link.joint {
+        JointShape::Revolute(a) => {
+            let moment = match a {
+                Axis::X => Vec3::new(xx, xy, xz),
+                Axis::Y => Vec3::new(xy, yy, yz),
+                Axis::Z => Vec3::new(xz, yz, zz),
+                Axis::Other(_) => return si.mul_motion(subspace(seg)),
+            };
+            Wrench::new(moment, a.cross_scaled(h, -1.0))
+        }
+        JointShape::Prismatic(a) => {
+            Wrench::new(a.cross_scaled(h, 1.0), a.add_scaled(Vec3::zeros(), si.mass))
+        }
+    }
 }
 
 /// `m + S x`: the motion `m` plus segment `seg`'s joint moving at rate `x` (both in its frame).
