@@ -26,8 +26,13 @@ pub(crate) fn prepare_world<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Work
         // coordinate never move and are left out.
         let mut inertia = core::mem::take(&mut ws.inertia);
         forward_kinematics_with(chain, ws, q, |k, world_t_frame| {
-            // Massless segments give the zero inertia (`from_body` tests for them).
-            inertia[k] = SpatialInertia::from_body(segments[k].body(), world_t_frame);
+            // A massless segment (known from its local inertia) has the zero inertia.
+            let seg = &segments[k];
+            inertia[k] = if seg.inertia.massless {
+                SpatialInertia::zero()
+            } else {
+                SpatialInertia::from_massive_body(seg.body(), world_t_frame)
+            };
         });
         ws.inertia = inertia;
     });

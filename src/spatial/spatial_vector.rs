@@ -116,10 +116,17 @@ impl SpatialInertia {
     /// The spatial inertia of `body`, carried by a frame placed at `world_t_frame`.
     #[inline(always)]
     pub(crate) fn from_body(body: &RigidBody, world_t_frame: &Transform) -> Self {
-        let m = body.mass;
         if body.is_massless() {
             return SpatialInertia::zero();
         }
+        Self::from_massive_body(body, world_t_frame)
+    }
+
+    /// [`from_body`](Self::from_body) for a body known to have mass (the caller has tested
+    /// [`RigidBody::is_massless`], for example once when the chain was built).
+    #[inline(always)]
+    pub(crate) fn from_massive_body(body: &RigidBody, world_t_frame: &Transform) -> Self {
+        let m = body.mass;
         let r = &world_t_frame.rotation;
         let c = world_t_frame.transform_point(body.com);
         // R I_c Rᵀ, symmetric: only the upper triangle is formed. A diagonal central inertia
