@@ -101,13 +101,7 @@ fn rnea_kernel(
         if let Some(x) = qdd {
             a = add_joint_motion(seg, a, x[k]);
         }
-        // Each segment's wrench I a + v ×* I v.
-        let si = &seg.inertia;
-        wrench[k] = if si.massless {
-            Wrench::zero()
-        } else {
-            si.mul_motion(a).add(v.cross_force(si.mul_motion(v)))
-        };
+        wrench[k] = seg.inertia.newton_euler(v, a);
     }
     // Backward: the wrench transmitted across each joint, projected on its subspace, then
     // carried to the parent's frame.

@@ -127,13 +127,7 @@ fn nle_kernel(
             v = v.add(sqd);
             a = a.add(v.cross(sqd));
         }
-        // Each segment's wrench I a + v ×* I v.
-        let si = &inertia[k];
-        wrench[k] = if si.massless {
-            Wrench::zero()
-        } else {
-            si.mul_motion(a).add(v.cross_force(si.mul_motion(v)))
-        };
+        wrench[k] = inertia[k].newton_euler(v, a);
     }
     // Backward: the wrench transmitted across each joint, projected on its subspace.
     let mut total = Wrench::zero();

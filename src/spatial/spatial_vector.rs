@@ -113,6 +113,18 @@ impl Wrench {
 }
 
 impl SpatialInertia {
+    /// The Newton–Euler equation of one body: the wrench $I a + v \times^* I v$ that gives it
+    /// the spatial acceleration `a` at the spatial velocity `v` (zero for a massless body,
+    /// without the products).
+    #[inline(always)]
+    pub(crate) fn newton_euler(&self, v: Motion, a: Motion) -> Wrench {
+        if self.massless {
+            Wrench::zero()
+        } else {
+            self.mul_motion(a).add(v.cross_force(self.mul_motion(v)))
+        }
+    }
+
     /// The spatial inertia of `body`, carried by a frame placed at `world_t_frame`.
     #[inline(always)]
     pub(crate) fn from_body(body: &RigidBody, world_t_frame: &Transform) -> Self {
