@@ -68,7 +68,8 @@ impl Workspace {
             subspace: vec![Motion::zero(); n],
             inertia: vec![SpatialInertia::default(); n],
             wrench: vec![Wrench::zero(); n],
-            segments: (0..n).map(|k| Segment::of_chain(chain, k)).collect(),
+            // Placeholders: filled on each call for a chain that stores no segments.
+            segments: vec![Segment::of_chain(chain, usize::MAX); n],
             mass: vec![0.0; n * n],
             bias: vec![0.0; n],
             factor: vec![0.0; n * n],
