@@ -55,7 +55,14 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
             dynamics::nonlinear_effects(&chain, &mut ws, black_box(&Q), black_box(&QD))
         })?,
         "fd" => (0..n).try_for_each(|_| {
-            dynamics::forward_dynamics(&chain, &mut ws, black_box(&Q), &QD, &TAU, &mut qdd)
+            dynamics::forward_dynamics(
+                &chain,
+                &mut ws,
+                black_box(&Q),
+                black_box(&QD),
+                black_box(&TAU),
+                &mut qdd,
+            )
         })?,
         "exacc" => (0..n).try_for_each(|_| {
             ex.acceleration(&mut sws, 0.0, black_box(&x0[..6]), &qd_ex, &mut qdd)
