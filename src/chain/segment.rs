@@ -2,7 +2,7 @@
 //! move with it, in the form the dynamics algorithms run on.
 
 use super::{Joint, JointKind, MultibodyChain, RigidBody};
-use crate::spatial::{Axis, Mat3, SpatialInertia, Transform, Vec3};
+use crate::spatial::{Axis, FixedRotation, SpatialInertia, Transform, Vec3};
 
 /// Coordinate `k`'s *segment*: the frame that carries the coordinate together with the fixed
 /// frames after it (they move as one rigid body), and the fixed placement of its joint in the
@@ -37,7 +37,7 @@ pub(crate) struct Link {
     /// The joint: its kind and classified axis.
     pub(crate) joint: JointShape,
     /// The offset's rotation, `None` if it is the identity.
-    pub(crate) rotation: Option<Mat3>,
+    pub(crate) rotation: Option<FixedRotation>,
     /// The offset's translation, `None` if it is zero.
     pub(crate) translation: Option<Vec3>,
 }
@@ -67,7 +67,7 @@ impl Segment {
                 JointKind::Revolute => JointShape::Revolute(axis),
                 _ => JointShape::Prismatic(axis),
             },
-            rotation: (offset.rotation != identity.rotation).then_some(offset.rotation),
+            rotation: FixedRotation::classify(&offset.rotation),
             translation: (offset.translation != identity.translation).then_some(offset.translation),
         };
         Segment {

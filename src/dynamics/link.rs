@@ -45,8 +45,8 @@ impl<'a> Placed<'a> {
             JointShape::Prismatic(a) => n += a.cross_scaled(f, -self.q), // (q a) × f
         }
         if let Some(r) = &link.rotation {
-            n = r.mul_vec(n);
-            f = r.mul_vec(f);
+            n = r.rotate(n);
+            f = r.rotate(f);
         }
         if let Some(p) = link.translation {
             n += p.cross(f);
@@ -63,8 +63,8 @@ impl<'a> Placed<'a> {
             v += w.cross(p);
         }
         if let Some(r) = &link.rotation {
-            w = r.tr_mul_vec(w);
-            v = r.tr_mul_vec(v);
+            w = r.unrotate(w);
+            v = r.unrotate(v);
         }
         match link.joint {
             JointShape::Revolute(a) => {
@@ -86,7 +86,7 @@ impl<'a> Placed<'a> {
             JointShape::Prismatic(a) => si.shifted(a.vector().scale(self.q)),
         };
         if let Some(r) = &link.rotation {
-            si = si.rotated(r);
+            si = r.rotate_inertia(&si);
         }
         if let Some(p) = link.translation {
             si = si.shifted(p);

@@ -138,6 +138,72 @@ impl Axis {
     }
 }
 
+/// A fixed rotation (a segment's offset): about a coordinate axis, kept as that axis and the
+/// angle's sine and cosine (two components mix), or any other rotation matrix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum FixedRotation {
+    /// About the coordinate axis (`X`, `Y` or `Z`) by the angle with this sine and cosine.
+    About(Axis, f64, f64),
+    /// Any other rotation.
+    Matrix(Mat3),
+}
+
+impl FixedRotation {
+    /// `None` for the identity; the short form when `r` is exactly a rotation about a coordinate
+    /// axis (the unit row and column, and the 2 × 2 block `[[c, −s], [s, c]]`), as `rot_x`,
+    /// `rot_y`, `rot_z` build it.
+    pub(crate) fn classify(r: &Mat3) -> Option<Self> {
+        if *r == Mat3::identity() {
+            return None;
+        }
+        let m = &r.m;
+        let about = |n: usize, [i, j]: [usize; 2]| {
+            let unit = (0..3).all(|k| {
+                let e = if k == n { 1.0 } else { 0.0 };
+                m[n][k] == e && m[k][n] == e
+            });
+            let (c, s) = (m[i][i], m[j][i]);
+            (unit && m[j][j] == c && m[i][j] == -s).then_some((s, c))
+        };
+        Some(if let Some((s, c)) = about(0, [1, 2]) {
+            FixedRotation::About(Axis::X, s, c)
+        } else if let Some((s, c)) = about(1, [2, 0]) {
+            FixedRotation::About(Axis::Y, s, c)
+        } else if let Some((s, c)) = about(2, [0, 1]) {
+            FixedRotation::About(Axis::Z, s, c)
+        } else {
+            FixedRotation::Matrix(*r)
+        })
+    }
+
+    /// `R v`.
+    #[inline(always)]
+    pub(crate) fn rotate(&self, v: Vec3) -> Vec3 {
+        match *self {
+            FixedRotation::About(a, s, c) => a.rotate(v, s, c),
+            FixedRotation::Matrix(ref r) => r.mul_vec(v),
+        }
+    }
+
+    /// `Rᵀ v`.
+    #[inline(always)]
+    pub(crate) fn unrotate(&self, v: Vec3) -> Vec3 {
+        match *self {
+            FixedRotation::About(a, s, c) => a.unrotate(v, s, c),
+            FixedRotation::Matrix(ref r) => r.tr_mul_vec(v),
+        }
+    }
+
+    /// The spatial inertia `si` in the rotated axes (about the same point).
+    #[inline(always)]
+    pub(crate) fn rotate_inertia(&self, si: &SpatialInertia) -> SpatialInertia {
+        match *self {
+            FixedRotation::About(a, s, c) => a.rotate_inertia(si, s, c),
+            FixedRotation::Matrix(ref r) => si.rotated(r),
+        }
+    }
+}
+
 impl SpatialInertia {
     /// The same inertia in axes rotated by `r` (first moment `R h`, rotational inertia
     /// `R I Rᵀ`, about the same point).
@@ -226,6 +292,36 @@ mod tests {
                 close(&si.rotated(&r), &reference);
             }
         }
+    }
+
+    /// The classification finds the elementary rotations and applies them as the matrix does;
+    /// anything else stays a matrix.
+    #[test]
+    fn fixed_rotations_are_classified_and_applied_as_the_matrix() {
+        use crate::spatial::{rot_x, rot_y, rot_z};
+        assert_eq!(FixedRotation::classify(&Mat3::identity()), None);
+        let si = SpatialInertia::from_body(&body(), &Transform::identity());
+        let v = Vec3::new(0.3, -1.1, 0.6);
+        for (r, axis) in [
+            (rot_x(0.4), Axis::X),
+            (rot_y(-2.2), Axis::Y),
+            (rot_z(1.3), Axis::Z),
+        ] {
+            let f = FixedRotation::classify(&r).unwrap();
+            assert!(
+                matches!(f, FixedRotation::About(a, _, _) if a == axis),
+                "{f:?}"
+            );
+            assert!((f.rotate(v) - r.mul_vec(v)).norm() < 1e-15);
+            assert!((f.unrotate(v) - r.tr_mul_vec(v)).norm() < 1e-15);
+            let reference = SpatialInertia::from_body(&body(), &Transform::from_rotation(r));
+            close(&f.rotate_inertia(&si), &reference);
+        }
+        let general = rot_x(0.4) * rot_z(1.3);
+        assert_eq!(
+            FixedRotation::classify(&general),
+            Some(FixedRotation::Matrix(general))
+        );
     }
 
     /// The shift against the body moved by a translation (parallel-axis theorem in

@@ -19,7 +19,7 @@ mod trig;
 mod vec3;
 
 mod axis;
-pub(crate) use axis::Axis;
+pub(crate) use axis::{Axis, FixedRotation};
 pub use mat3::{rot_axis, rot_axis_sin_cos, rot_x, rot_y, rot_z, Mat3};
 pub(crate) use spatial_vector::{Motion, SpatialInertia, Wrench};
 pub use transform::Transform;
