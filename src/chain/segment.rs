@@ -20,8 +20,9 @@ use crate::spatial::{Axis, FixedRotation, SpatialInertia, Transform, Vec3};
 /// ones multiplied out once. The dynamics algorithms work in these local frames
 /// ([`dynamics`](crate::dynamics)), so they need no world placements.
 ///
-/// The constructor classifies the data once (an axis along a coordinate axis, an offset without
-/// rotation or translation) so that the inner loop takes the short form of each transform.
+/// The constructor classifies the data once (a joint axis along a coordinate axis, an offset
+/// rotation that is the identity or about a coordinate axis, a zero offset translation) so that
+/// the inner loop takes the short form of each transform.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
     offset: Transform,
@@ -57,8 +58,9 @@ impl Segment {
     /// frame after the motion).
     ///
     /// A fixed `joint` acts as a prismatic joint along the zero vector (it never moves); chains
-    /// only build segments for moving joints. The data are not validated here: a chain validates its
-    /// frames when it is built.
+    /// only build segments for moving joints. The data are not validated here (a unit axis, a
+    /// proper rotation, a physical body are the caller's): build segments from a validated chain
+    /// with [`of_chain`](Self::of_chain).
     pub fn new(offset: Transform, joint: Joint, body: RigidBody) -> Self {
         let identity = Transform::identity();
         let axis = Axis::classify(joint.axis);
