@@ -44,7 +44,15 @@ pub(crate) fn crba<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace, q:
         let Workspace { sin_cos, mass, .. } = ws;
         // The excavator's size gets its own instance, fully unrolled (the size is a constant).
         if n == 6 {
-            crba_kernel(&segments[..6], &sin_cos[..6], &q[..6], &mut mass[..36]);
+            // Six explicit steps: each inner loop then has a constant trip count and unrolls.
+            let (s, sc, q, m) = (&segments[..6], &sin_cos[..6], &q[..6], &mut mass[..36]);
+            let mut composite = SpatialInertia::zero();
+            crba_column(s, sc, q, m, 5, &mut composite);
+            crba_column(s, sc, q, m, 4, &mut composite);
+            crba_column(s, sc, q, m, 3, &mut composite);
+            crba_column(s, sc, q, m, 2, &mut composite);
+            crba_column(s, sc, q, m, 1, &mut composite);
+            crba_column(s, sc, q, m, 0, &mut composite);
         } else {
             crba_kernel(segments, sin_cos, q, mass);
         }
@@ -59,24 +67,38 @@ fn crba_kernel(segments: &[Segment], sin_cos: &[(f64, f64)], q: &[f64], mass: &m
     let n = segments.len();
     let mut composite = SpatialInertia::zero();
     for k in (0..n).rev() {
-        let seg = &segments[k];
-        // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep);
-        // `composite` already holds segments `k + 1..n` in frame `k`.
-        composite = if k + 1 == n {
-            seg.inertia
-        } else {
-            composite.add(&seg.inertia)
-        };
-        let mut f = inertia_times_subspace(seg, &composite);
-        mass[k * n + k] = project(seg, f);
-        for j in (0..k).rev() {
-            f = Placed::new(&segments[j + 1], sin_cos[j + 1], q[j + 1]).wrench_to_parent(f);
-            let x = project(&segments[j], f);
-            mass[k * n + j] = x;
-            mass[j * n + k] = x;
-        }
-        if k > 0 {
-            composite = Placed::new(seg, sin_cos[k], q[k]).inertia_to_parent(&composite);
-        }
+        crba_column(segments, sin_cos, q, mass, k, &mut composite);
+    }
+}
+
+/// Step `k` of [`crba_kernel`]: `composite` holds segments `k + 1..n` in frame `k` on entry
+/// (anything if `k = n − 1`), segments `k..n` in frame `k − 1` on exit.
+#[inline(always)]
+fn crba_column(
+    segments: &[Segment],
+    sin_cos: &[(f64, f64)],
+    q: &[f64],
+    mass: &mut [f64],
+    k: usize,
+    composite: &mut SpatialInertia,
+) {
+    let n = segments.len();
+    let seg = &segments[k];
+    // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
+    *composite = if k + 1 == n {
+        seg.inertia
+    } else {
+        composite.add(&seg.inertia)
+    };
+    let mut f = inertia_times_subspace(seg, composite);
+    mass[k * n + k] = project(seg, f);
+    for j in (0..k).rev() {
+        f = Placed::new(&segments[j + 1], sin_cos[j + 1], q[j + 1]).wrench_to_parent(f);
+        let x = project(&segments[j], f);
+        mass[k * n + j] = x;
+        mass[j * n + k] = x;
+    }
+    if k > 0 {
+        *composite = Placed::new(seg, sin_cos[k], q[k]).inertia_to_parent(composite);
     }
 }

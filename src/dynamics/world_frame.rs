@@ -48,32 +48,47 @@ pub(crate) fn crba_world(ws: &mut Workspace) {
         mass,
         ..
     } = ws;
-    // The excavator's size gets its own instance, fully unrolled (the size is a constant there).
     if n == 6 {
-        crba_kernel(6, &subspace[..6], &inertia[..6], &mut mass[..36]);
+        // Six explicit steps: each inner loop then has a constant trip count and unrolls.
+        let (s, i, m) = (&subspace[..6], &inertia[..6], &mut mass[..36]);
+        let mut composite = SpatialInertia::zero();
+        crba_column(s, i, m, 5, &mut composite);
+        crba_column(s, i, m, 4, &mut composite);
+        crba_column(s, i, m, 3, &mut composite);
+        crba_column(s, i, m, 2, &mut composite);
+        crba_column(s, i, m, 1, &mut composite);
+        crba_column(s, i, m, 0, &mut composite);
     } else {
-        crba_kernel(n, subspace, inertia, mass);
+        let mut composite = SpatialInertia::zero();
+        for k in (0..n).rev() {
+            crba_column(subspace, inertia, mass, k, &mut composite);
+        }
     }
 }
 
 /// Column `k` of $A$ (and row `k`, by symmetry): the composite inertia of segments `k..n` moving
-/// with $S_k$, projected on $S_0 \dots S_k$.
+/// with $S_k$, projected on $S_0 \dots S_k$. `composite` holds segments `k + 1..n` on entry
+/// (anything if `k = n − 1`), segments `k..n` on exit.
 #[inline(always)]
-fn crba_kernel(n: usize, subspace: &[Motion], inertia: &[SpatialInertia], mass: &mut [f64]) {
-    let mut composite = SpatialInertia::zero();
-    for k in (0..n).rev() {
-        // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
-        composite = if k + 1 == n {
-            inertia[k]
-        } else {
-            composite.add(&inertia[k])
-        };
-        let f = composite.mul_motion(subspace[k]);
-        for (j, s) in subspace[..=k].iter().enumerate() {
-            let x = s.dot(f);
-            mass[k * n + j] = x;
-            mass[j * n + k] = x;
-        }
+fn crba_column(
+    subspace: &[Motion],
+    inertia: &[SpatialInertia],
+    mass: &mut [f64],
+    k: usize,
+    composite: &mut SpatialInertia,
+) {
+    let n = subspace.len();
+    // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
+    *composite = if k + 1 == n {
+        inertia[k]
+    } else {
+        composite.add(&inertia[k])
+    };
+    let f = composite.mul_motion(subspace[k]);
+    for (j, s) in subspace[..=k].iter().enumerate() {
+        let x = s.dot(f);
+        mass[k * n + j] = x;
+        mass[j * n + k] = x;
     }
 }
 
