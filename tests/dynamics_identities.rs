@@ -267,3 +267,91 @@ fn segment_bodies_stored_and_provided_agree() {
         }
     }
 }
+
+/// A chain that starts with fixed frames (a mount placed with a rotation and carrying a body,
+/// which never moves) and has fixed frames between and after its coordinates: the segments'
+/// offsets compose the fixed placements before each joint. The segment-frame A(q) against the
+/// energy assembly over the individual bodies, c(q, q̇) against the Christoffel symbols, and the
+/// segment-frame A and c + g against the world-frame ones that `forward_dynamics` leaves in the
+/// workspace. Rounding budget as in `mass_matrix_equals_energy_assembly`.
+#[test]
+fn leading_and_trailing_fixed_frames() {
+    use excavator_dynamics::chain::{Joint, RigidBody};
+    use excavator_dynamics::spatial::{rot_x, rot_y, rot_z, Transform};
+    let body = |m: f64, c: [f64; 3]| RigidBody::cuboid(m, Vec3::from_array(c), 0.8, 0.5, 0.3);
+    let chain = SerialChain::builder()
+        .frame(
+            "mount",
+            Transform::new(rot_z(0.3) * rot_x(0.2), Vec3::new(0.5, -0.2, 0.1)),
+            Joint::fixed(),
+            body(50.0, [0.1, 0.0, 0.0]),
+        )
+        .frame(
+            "bracket",
+            Transform::new(rot_y(-0.4), Vec3::new(0.0, 0.3, 0.2)),
+            Joint::fixed(),
+            RigidBody::massless(),
+        )
+        .frame(
+            "lift",
+            Transform::from_translation(Vec3::new(0.1, 0.0, 0.0)),
+            Joint::prismatic(Vec3::unit_z()),
+            body(30.0, [0.0, 0.1, 0.0]),
+        )
+        .frame(
+            "turn",
+            Transform::new(rot_x(0.7), Vec3::new(0.0, 0.0, 0.4)),
+            Joint::revolute(Vec3::unit_y()),
+            body(20.0, [0.3, 0.0, 0.1]),
+        )
+        .frame(
+            "plate",
+            Transform::new(rot_z(-1.1), Vec3::new(0.6, 0.1, 0.0)),
+            Joint::fixed(),
+            body(15.0, [0.2, 0.2, 0.0]),
+        )
+        .frame(
+            "wrist",
+            Transform::from_translation(Vec3::new(0.5, 0.0, -0.1)),
+            Joint::revolute(Vec3::new(0.6, 0.0, 0.8)),
+            body(10.0, [0.4, 0.0, 0.0]),
+        )
+        .frame(
+            "tool",
+            Transform::new(rot_x(0.5), Vec3::new(0.3, 0.0, 0.0)),
+            Joint::fixed(),
+            body(5.0, [0.1, 0.0, 0.2]),
+        )
+        .gravity(Vec3::new(0.8, -0.5, 9.80665))
+        .build()
+        .unwrap();
+    let (q, qd) = ([0.2, -0.9, 1.3], [0.5, -1.2, 0.8]);
+    let mut ws = Workspace::new(&chain);
+    let a = mass(&chain, &mut ws, &q);
+    let e = energy_assembly_mass_matrix(&chain, &q);
+    let scale = max_abs(&e);
+    for (k, (x, y)) in a.iter().zip(&e).enumerate() {
+        assert!((x - y).abs() <= 1e-12 * scale, "A[{k}] {x} vs {y}");
+    }
+    check_christoffel(&chain, &q, &qd);
+
+    dynamics::nonlinear_effects(&chain, &mut ws, &q, &qd).unwrap();
+    let bias = ws.bias().to_vec();
+    let mut qdd = [0.0; 3];
+    dynamics::forward_dynamics(&chain, &mut ws, &q, &qd, &[1.0, -2.0, 3.0], &mut qdd).unwrap();
+    let a_world = ws.mass_matrix_ref();
+    for (k, x) in a.iter().enumerate() {
+        let y = a_world[(k % 3, k / 3)];
+        assert!(
+            (x - y).abs() <= 1e-12 * scale,
+            "A[{k}] {x} (segments) vs {y} (world)"
+        );
+    }
+    let b_scale = max_abs(&bias);
+    for (x, y) in bias.iter().zip(ws.bias()) {
+        assert!(
+            (x - y).abs() <= 1e-12 * b_scale,
+            "c + g {x} (segments) vs {y} (world)"
+        );
+    }
+}
