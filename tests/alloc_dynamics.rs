@@ -1,7 +1,34 @@
 //! Proves that the inner-loop algorithms allocate nothing: a counting global allocator (per
 //! binary, hence this file holds a single test) around 1000 calls of each.
 
+use excavator_dynamics::chain::{Joint, MultibodyChain, RigidBody, SerialChain};
+use excavator_dynamics::spatial::{Transform, Vec3};
 use excavator_dynamics::{dynamics, kinematics, test_models, Workspace};
+
+/// A chain with only the required trait methods: the dynamics assemble its segments into the
+/// workspace on every call (`MultibodyChain::segments` returns `None`).
+struct Uncached(SerialChain);
+
+impl MultibodyChain for Uncached {
+    fn n_frames(&self) -> usize {
+        self.0.n_frames()
+    }
+    fn frame_name(&self, i: usize) -> &str {
+        self.0.frame_name(i)
+    }
+    fn joint(&self, i: usize) -> &Joint {
+        self.0.joint(i)
+    }
+    fn parent_t_joint(&self, i: usize) -> &Transform {
+        self.0.parent_t_joint(i)
+    }
+    fn body(&self, i: usize) -> &RigidBody {
+        self.0.body(i)
+    }
+    fn gravity(&self) -> Vec3 {
+        self.0.gravity()
+    }
+}
 
 #[path = "support/counting_allocator.rs"]
 mod counting_allocator;
@@ -41,4 +68,16 @@ fn inner_loop_allocates_nothing() {
     });
     assert!(sink.is_finite());
     assert_eq!(n, 0, "{n} allocations in the inner loop");
+
+    // The same for a chain that stores no segments.
+    let uncached = Uncached(chain.clone());
+    let mut wu = Workspace::new(&uncached);
+    let n = count(|| {
+        for _ in 0..1000 {
+            dynamics::mass_matrix(&uncached, &mut wu, &q).unwrap();
+            dynamics::nonlinear_effects(&uncached, &mut wu, &q, &qd).unwrap();
+            dynamics::forward_dynamics(&uncached, &mut wu, &q, &qd, &tau, &mut qdd).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations for a chain without stored segments");
 }
