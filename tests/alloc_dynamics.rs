@@ -1,34 +1,11 @@
 //! Proves that the inner-loop algorithms allocate nothing: a counting global allocator (per
 //! binary, hence this file holds a single test) around 1000 calls of each.
 
-use excavator_dynamics::chain::{Joint, MultibodyChain, RigidBody, SerialChain};
-use excavator_dynamics::spatial::{Transform, Vec3};
 use excavator_dynamics::{dynamics, kinematics, test_models, Workspace};
 
-/// A chain with only the required trait methods: the dynamics assemble its segments into the
-/// workspace on every call (`MultibodyChain::segments` returns `None`).
-struct Uncached(SerialChain);
-
-impl MultibodyChain for Uncached {
-    fn n_frames(&self) -> usize {
-        self.0.n_frames()
-    }
-    fn frame_name(&self, i: usize) -> &str {
-        self.0.frame_name(i)
-    }
-    fn joint(&self, i: usize) -> &Joint {
-        self.0.joint(i)
-    }
-    fn parent_t_joint(&self, i: usize) -> &Transform {
-        self.0.parent_t_joint(i)
-    }
-    fn body(&self, i: usize) -> &RigidBody {
-        self.0.body(i)
-    }
-    fn gravity(&self) -> Vec3 {
-        self.0.gravity()
-    }
-}
+#[path = "support/uncached.rs"]
+mod uncached;
+use uncached::Uncached;
 
 #[path = "support/counting_allocator.rs"]
 mod counting_allocator;

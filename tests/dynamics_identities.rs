@@ -202,31 +202,9 @@ fn mass_matrix_equals_energy_assembly() {
     }
 }
 
-/// A chain that implements only the required methods of `MultibodyChain`, so the dynamics run
-/// on the provided `segment` (assembled on every call) instead of the segments
-/// `SerialChain` stores.
-struct Uncached(SerialChain);
-
-impl MultibodyChain for Uncached {
-    fn n_frames(&self) -> usize {
-        self.0.n_frames()
-    }
-    fn frame_name(&self, i: usize) -> &str {
-        self.0.frame_name(i)
-    }
-    fn joint(&self, i: usize) -> &excavator_dynamics::chain::Joint {
-        self.0.joint(i)
-    }
-    fn parent_t_joint(&self, i: usize) -> &excavator_dynamics::spatial::Transform {
-        self.0.parent_t_joint(i)
-    }
-    fn body(&self, i: usize) -> &excavator_dynamics::chain::RigidBody {
-        self.0.body(i)
-    }
-    fn gravity(&self) -> Vec3 {
-        self.0.gravity()
-    }
-}
+#[path = "support/uncached.rs"]
+mod uncached;
+use uncached::Uncached;
 
 /// The stored segments (a fixed platform frame merged into the pitch frame's body) against the
 /// provided per-call combination, and both against the energy assembly over the individual
