@@ -128,7 +128,7 @@ pub(crate) fn inertia_times_subspace(seg: &Segment, si: &SpatialInertia) -> Wren
                 Axis::X => Vec3::new(xx, xy, xz),
                 Axis::Y => Vec3::new(xy, yy, yz),
                 Axis::Z => Vec3::new(xz, yz, zz),
-                Axis::Other(_) => return si.mul_motion(subspace(seg)),
+                Axis::Other(a) => return si.mul_motion(Motion::new(a, Vec3::zeros())),
             };
             Wrench::new(moment, a.cross_scaled(h, -1.0))
         }
@@ -154,14 +154,5 @@ pub(crate) fn cross_joint_motion(seg: &Segment, m: Motion, x: f64) -> Motion {
     match seg.link.joint {
         JointShape::Revolute(a) => Motion::new(a.cross_scaled(m.ang, x), a.cross_scaled(m.lin, x)),
         JointShape::Prismatic(a) => Motion::new(Vec3::zeros(), a.cross_scaled(m.ang, x)),
-    }
-}
-
-/// The motion subspace $S$ of segment `seg` in its frame.
-#[inline(always)]
-pub(crate) fn subspace(seg: &Segment) -> Motion {
-    match seg.link.joint {
-        JointShape::Revolute(a) => Motion::new(a.vector(), Vec3::zeros()),
-        JointShape::Prismatic(a) => Motion::new(Vec3::zeros(), a.vector()),
     }
 }
