@@ -31,7 +31,7 @@ pub struct Workspace {
     pub(crate) world_t_frame: Vec<Transform>,
     /// Joint axis of each frame in world axes (zero for fixed joints).
     pub(crate) axis_world: Vec<Vec3>,
-    /// Sine and cosine of each revolute coordinate (unused entries for prismatic ones).
+    /// Sine and cosine of each coordinate (read for the revolute ones only).
     pub(crate) sin_cos: Vec<(f64, f64)>,
     /// Joint motion subspace of each coordinate at the world origin.
     pub(crate) subspace: Vec<Motion>,

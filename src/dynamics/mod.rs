@@ -108,7 +108,7 @@ pub(crate) fn prepare<C: MultibodyChain + ?Sized>(
     q: &[f64],
 ) -> Result<()> {
     check_workspace_and_q(chain, ws, q)?;
-    joint_sin_cos(chain, ws, q);
+    joint_sin_cos(ws, q);
     Ok(())
 }
 

@@ -3,7 +3,7 @@
 use super::acceleration::joint_subspace;
 use crate::chain::{Joint, JointKind, MultibodyChain};
 use crate::error::{check_finite_slice, Error, Result};
-use crate::spatial::{rot_axis_sin_cos, sin_cos, Mat3, Transform, Vec3};
+use crate::spatial::{rot_axis_sin_cos, sin_cos_into, Mat3, Transform, Vec3};
 use crate::workspace::Workspace;
 use num_traits::Float;
 
@@ -90,7 +90,7 @@ pub(crate) fn forward_kinematics_with<C: MultibodyChain + ?Sized>(
     q: &[f64],
     mut at_coordinate: impl FnMut(usize, &Transform),
 ) {
-    joint_sin_cos(chain, ws, q);
+    joint_sin_cos(ws, q);
     let Workspace {
         coordinate,
         world_t_frame,
@@ -118,17 +118,12 @@ pub(crate) fn forward_kinematics_with<C: MultibodyChain + ?Sized>(
     }
 }
 
-/// Sines and cosines of the revolute coordinates into `ws.sin_cos`, all in one loop before the
-/// placements (independent calls that pipeline, instead of one per step of the serial chain).
+/// Sines and cosines of every coordinate into `ws.sin_cos` (a prismatic coordinate's pair is
+/// never read), all in one branch-free loop before the placements: independent evaluations
+/// that run two to a vector register, instead of one per step of the serial chain.
 #[inline]
-pub(crate) fn joint_sin_cos<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace, q: &[f64]) {
-    for (i, c) in ws.coordinate.iter().enumerate() {
-        if let Some(k) = *c {
-            if chain.joint(i).kind == JointKind::Revolute {
-                ws.sin_cos[k] = sin_cos(q[k]);
-            }
-        }
-    }
+pub(crate) fn joint_sin_cos(ws: &mut Workspace, q: &[f64]) {
+    sin_cos_into(&q[..ws.dof], &mut ws.sin_cos);
 }
 
 /// A world placement held as the three rotation columns and the origin: the form the `f64`

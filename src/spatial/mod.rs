@@ -23,5 +23,5 @@ pub(crate) use axis::{Axis, FixedRotation};
 pub use mat3::{rot_axis, rot_axis_sin_cos, rot_x, rot_y, rot_z, Mat3};
 pub(crate) use spatial_vector::{Motion, SpatialInertia, Wrench};
 pub use transform::Transform;
-pub(crate) use trig::sin_cos;
+pub(crate) use trig::sin_cos_into;
 pub use vec3::Vec3;

@@ -54,7 +54,7 @@ const C6: f64 = f64::from_bits(0xbda8_fae9_be88_38d4); // -1.1359647557788194826
 
 /// `(sin x, cos x)`, each within one ulp of the exact value (see the module documentation).
 #[inline(always)]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+fn sin_cos(x: f64) -> (f64, f64) {
     let t = x.abs();
     // NaN fails the comparison too and goes to the platform.
     if t.is_nan() || t > MEDIUM {
@@ -73,6 +73,61 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
         _ => (-c, s),
     };
     (if x.is_sign_negative() { -s } else { s }, c)
+}
+
+/// `1.5 · 2⁵²`: adding it rounds a double below 2⁵¹ in magnitude to the nearest integer and
+/// leaves that integer (two's complement) in the low bits of the sum's mantissa.
+const TO_INT: f64 = 6_755_399_441_055_744.0;
+
+/// `out[k] = (sin x[k], cos x[k])` for the first `min(len)` entries, each within one ulp.
+///
+/// The same algorithm as [`sin_cos`] in a branch-free form (musl's `__rem_pio2`), so that the
+/// compiler evaluates several arguments at once in vector lanes: the quadrant comes from
+/// rounding with [`TO_INT`], the reduction always takes the second piece of π/2 (118 bits, at
+/// least as accurate as fdlibm's choice) and the quadrant's swap and signs are bit selects. An
+/// argument that would need the third piece, lies beyond [`MEDIUM`] or is not finite is
+/// recomputed by [`sin_cos`] (a branch that is essentially never taken).
+#[inline]
+pub(crate) fn sin_cos_into(x: &[f64], out: &mut [(f64, f64)]) {
+    let mut rare = false;
+    for (o, &x) in out.iter_mut().zip(x) {
+        let (s, c, exact) = sin_cos_lane(x);
+        *o = (s, c);
+        rare |= !exact;
+    }
+    if rare {
+        for (o, &x) in out.iter_mut().zip(x) {
+            *o = sin_cos(x);
+        }
+    }
+}
+
+/// One lane of [`sin_cos_into`]: `(sin x, cos x, valid)`, the pair meaningful when `valid`.
+#[inline(always)]
+fn sin_cos_lane(x: f64) -> (f64, f64, bool) {
+    let rounded = x * INV_PIO2 + TO_INT;
+    let f = rounded - TO_INT;
+    let n = rounded.to_bits();
+    // x − f·π/2 with π/2 in three pieces; f·PIO2_1 and f·PIO2_2 are exact for |f| < 2²⁰.
+    let u = x - f * PIO2_1;
+    let w = f * PIO2_2;
+    let r = u - w;
+    let w = f * PIO2_2T - ((u - r) - w);
+    let y0 = r - w;
+    let y1 = (r - y0) - w;
+    // fdlibm takes a third piece when y0 lost more than 49 binary orders to cancellation
+    // (exponents differ by > 49, so |y0| < 2⁻⁴⁹ |x|); flag a superset of those cases.
+    let valid = x.abs() <= MEDIUM && y0.abs() >= x.abs() * f64::from_bits(0x3cf0_0000_0000_0000);
+    let (s, c) = (kernel_sin(y0, y1).to_bits(), kernel_cos(y0, y1).to_bits());
+    // Quadrant n mod 4: odd swaps the pair; sin negates in quadrants 2, 3, cos in 1, 2.
+    let odd = 0u64.wrapping_sub(n & 1);
+    let sin = (s & !odd) | (c & odd);
+    let cos = (c & !odd) | (s & odd);
+    (
+        f64::from_bits(sin ^ ((n & 2) << 62)),
+        f64::from_bits(cos ^ ((n.wrapping_add(1) & 2) << 62)),
+        valid,
+    )
 }
 
 /// Exponent field of `v`.
@@ -152,13 +207,47 @@ mod tests {
         (a - b).abs() / ulp
     }
 
+    /// Both forms against the platform: both are faithful (within one ulp of the exact value,
+    /// which lies between two adjacent doubles), so they agree to one ulp; more is an error of
+    /// ours.
     fn check(x: f64) {
-        let (s, c) = sin_cos(x);
+        let mut lane = [(0.0, 0.0)];
+        sin_cos_into(&[x], &mut lane);
         let (s0, c0) = x.sin_cos();
-        // Both are faithful (within one ulp of the exact value, which lies between two adjacent
-        // doubles), so they agree to one ulp; more is an error of ours.
-        assert!(ulps(s, s0) <= 1.0, "sin({x:e}) = {s:e}, std {s0:e}");
-        assert!(ulps(c, c0) <= 1.0, "cos({x:e}) = {c:e}, std {c0:e}");
+        for (form, (s, c)) in [("scalar", sin_cos(x)), ("lanes", lane[0])] {
+            assert!(ulps(s, s0) <= 1.0, "{form}: sin({x:e}) = {s:e}, std {s0:e}");
+            assert!(ulps(c, c0) <= 1.0, "{form}: cos({x:e}) = {c:e}, std {c0:e}");
+        }
+    }
+
+    /// A batch gives each entry its own pair, also when one entry takes the rare path (the
+    /// whole batch is then recomputed): against the scalar form entry by entry.
+    #[test]
+    fn batch_matches_entry_by_entry() {
+        let cases: [&[f64]; 4] = [
+            &[0.1, -0.6, 2.8, 1.5, -3.9, 0.0, 7.0],
+            &[0.3, 1285231.8377688916, -1.2],
+            &[2e6, 0.4],
+            &[-0.7, f64::NAN, 1.0],
+        ];
+        for xs in cases {
+            let mut out = vec![(9.0, 9.0); xs.len() + 1];
+            sin_cos_into(xs, &mut out);
+            for (k, &x) in xs.iter().enumerate() {
+                let (s, c) = sin_cos(x);
+                let (s1, c1) = out[k];
+                assert!(
+                    (s.to_bits() == s1.to_bits()
+                        || ulps(s, s1) <= 1.0
+                        || s.is_nan() && s1.is_nan())
+                        && (c.to_bits() == c1.to_bits()
+                            || ulps(c, c1) <= 1.0
+                            || c.is_nan() && c1.is_nan()),
+                    "entry {k} of {xs:?}: ({s1:e}, {c1:e}) vs ({s:e}, {c:e})"
+                );
+            }
+            assert_eq!(out[xs.len()], (9.0, 9.0), "wrote past the arguments");
+        }
     }
 
     #[test]
@@ -213,11 +302,17 @@ mod tests {
             check(x);
         }
         assert_eq!(sin_cos(-0.0).0.to_bits(), (-0.0f64).to_bits());
+        let mut lane = [(0.0, 0.0)];
+        sin_cos_into(&[-0.0], &mut lane);
+        assert_eq!(lane[0].0.to_bits(), (-0.0f64).to_bits());
     }
 
     #[test]
     fn trig_non_finite_follows_std() {
         assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::NAN).1.is_nan());
+        let mut out = [(0.0, 0.0); 3];
+        sin_cos_into(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY], &mut out);
+        assert!(out.iter().all(|(s, c)| s.is_nan() && c.is_nan()));
         assert!(sin_cos(f64::INFINITY).0.is_nan());
         assert!(sin_cos(f64::NEG_INFINITY).1.is_nan());
     }
