@@ -192,10 +192,32 @@ impl Error {
     }
 }
 
+/// Whether every entry is finite. `x − x` is `+0` for a finite `x` and NaN otherwise, so the
+/// bits of all the differences OR to zero exactly when all are finite: an associative integer
+/// reduction that the compiler runs in vector registers, about three instructions per two
+/// entries (a short-circuiting search, or a fold of `is_finite`, costs several per entry).
+#[inline]
+#[allow(clippy::eq_op)] // `x − x` is the point: it is NaN exactly for NaN and ±∞
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(0u64, |bits, x| bits | (x - x).to_bits()) == 0
+}
+
 /// Checks that `values.len() == expected` and that every value is finite.
 ///
 /// Returns [`Error::DimensionMismatch`] or [`Error::NonFinite`] naming `what`.
+#[inline]
 pub fn check_finite_slice(what: &'static str, values: &[f64], expected: usize) -> Result<()> {
+    if values.len() == expected && all_finite(values) {
+        Ok(())
+    } else {
+        finite_slice_error(what, values, expected)
+    }
+}
+
+/// The error [`check_finite_slice`] reports (`Ok` if there is none after all).
+#[cold]
+#[inline(never)]
+fn finite_slice_error(what: &'static str, values: &[f64], expected: usize) -> Result<()> {
     if values.len() != expected {
         return Err(Error::DimensionMismatch {
             what,
@@ -271,5 +293,38 @@ mod tests {
         assert!(check_positive("m", f64::INFINITY).is_err());
         assert!(check_non_negative("m", 0.0).is_ok());
         assert!(check_non_negative("m", -1e-300).is_err());
+    }
+
+    /// The `x − x` reduction against `is_finite`, entry by entry: every extreme finite value
+    /// passes, each non-finite one is found at every position of slices of every length up
+    /// to 9 (the vector loop and its remainder).
+    #[test]
+    fn all_finite_agrees_with_is_finite() {
+        let finite = [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ];
+        for len in 0..=9 {
+            let base: Vec<f64> = (0..len).map(|i| finite[i % finite.len()]).collect();
+            assert!(all_finite(&base));
+            assert!(check_finite_slice("x", &base, len).is_ok());
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for at in 0..len {
+                    let mut v = base.clone();
+                    v[at] = bad;
+                    assert!(!all_finite(&v), "{v:?}");
+                    match check_finite_slice("x", &v, len) {
+                        Err(Error::NonFinite { index, .. }) => assert_eq!(index, at),
+                        other => panic!("{other:?} for {v:?}"),
+                    }
+                }
+            }
+        }
     }
 }

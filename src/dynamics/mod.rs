@@ -92,12 +92,7 @@ use crate::workspace::Workspace;
 /// handed on: [`Error::NonFinite`](crate::Error::NonFinite) naming the result.
 #[inline]
 pub(crate) fn check_result(what: &'static str, values: &[f64]) -> Result<()> {
-    // A non-short-circuiting fold vectorizes; the slow path only runs to name the entry.
-    if values.iter().fold(true, |ok, x| ok & x.is_finite()) {
-        Ok(())
-    } else {
-        check_finite_slice(what, values, values.len())
-    }
+    check_finite_slice(what, values, values.len())
 }
 
 /// Checks the workspace and `q`, then writes the sines and cosines of the revolute
