@@ -44,15 +44,15 @@ pub(crate) fn crba<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace, q:
         let Workspace { sin_cos, mass, .. } = ws;
         // The excavator's size gets its own instance, fully unrolled (the size is a constant).
         if n == 6 {
-            // Written out hop by hop: the compiler does not unroll the loops of `crba_column`
-            // (their bodies are large), and their control would cost more than the picks.
-            let (s, sc, q, m) = (&segments[..6], &sin_cos[..6], &q[..6], &mut mass[..36]);
-            let mut composite = SpatialInertia::zero();
+            let mut crba = Crba::new(&segments[..6], &sin_cos[..6], &q[..6], &mut mass[..36]);
+            // Written out hop by hop: the compiler does not unroll the loop of
+            // `Crba::column` (its body is large), and its control would cost more than the
+            // component picks.
             macro_rules! column {
                 ($k:literal $(, $j:literal)*) => {{
-                    let mut _f = column_start(s, m, $k, &mut composite);
-                    $(_f = column_hop(s, sc, q, m, $k, $j, _f);)*
-                    column_end(s, sc, q, $k, &mut composite);
+                    let mut _f = crba.start($k);
+                    $(_f = crba.hop($k, $j, _f);)*
+                    crba.end($k);
                 }};
             }
             column!(5, 4, 3, 2, 1, 0);
@@ -62,93 +62,94 @@ pub(crate) fn crba<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace, q:
             column!(1, 0);
             column!(0);
         } else {
-            crba_kernel(segments, sin_cos, q, mass);
+            let mut crba = Crba::new(segments, sin_cos, q, mass);
+            for k in (0..n).rev() {
+                crba.column(k);
+            }
         }
     });
 }
 
-/// Column `k` of $A$ (and row `k`, by symmetry): the composite inertia of segments `k..n` in
-/// frame `k` moving with $S_k$, its momentum carried back to each frame `j < k` and projected
-/// on $S_j$.
-#[inline(always)]
-fn crba_kernel(segments: &[Segment], sin_cos: &[(f64, f64)], q: &[f64], mass: &mut [f64]) {
-    let n = segments.len();
-    let mut composite = SpatialInertia::zero();
-    for k in (0..n).rev() {
-        crba_column(segments, sin_cos, q, mass, k, &mut composite);
+/// The state of the pass: columns `n − 1` down to `k` of $A$ are written, `composite` holds the
+/// composite inertia of segments `k..n` in frame `k − 1` (anything before the first column).
+struct Crba<'a> {
+    segments: &'a [Segment],
+    sin_cos: &'a [(f64, f64)],
+    q: &'a [f64],
+    mass: &'a mut [f64],
+    composite: SpatialInertia,
+}
+
+impl<'a> Crba<'a> {
+    #[inline(always)]
+    fn new(
+        segments: &'a [Segment],
+        sin_cos: &'a [(f64, f64)],
+        q: &'a [f64],
+        mass: &'a mut [f64],
+    ) -> Self {
+        let composite = SpatialInertia::zero();
+        Crba {
+            segments,
+            sin_cos,
+            q,
+            mass,
+            composite,
+        }
     }
-}
 
-/// Step `k` of [`crba_kernel`]: `composite` holds segments `k + 1..n` in frame `k` on entry
-/// (anything if `k = n − 1`), segments `k..n` in frame `k − 1` on exit.
-#[inline(always)]
-fn crba_column(
-    segments: &[Segment],
-    sin_cos: &[(f64, f64)],
-    q: &[f64],
-    mass: &mut [f64],
-    k: usize,
-    composite: &mut SpatialInertia,
-) {
-    let mut f = column_start(segments, mass, k, composite);
-    for j in (0..k).rev() {
-        f = column_hop(segments, sin_cos, q, mass, k, j, f);
+    /// Segment `k` at its coordinate.
+    #[inline(always)]
+    fn placed(&self, k: usize) -> Placed<'a> {
+        Placed::new(&self.segments[k], self.sin_cos[k], self.q[k])
     }
-    column_end(segments, sin_cos, q, k, composite);
-}
 
-/// Adds segment `k` to `composite` (segments `k + 1..n` in frame `k`; anything if
-/// `k = n − 1`), writes $A_{kk}$ and returns the momentum $I^c_k S_k$.
-#[inline(always)]
-fn column_start(
-    segments: &[Segment],
-    mass: &mut [f64],
-    k: usize,
-    composite: &mut SpatialInertia,
-) -> Wrench {
-    let n = segments.len();
-    let seg = &segments[k];
-    // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
-    *composite = if k + 1 == n {
-        seg.inertia
-    } else {
-        composite.add(&seg.inertia)
-    };
-    let f = inertia_times_subspace(seg, composite);
-    mass[k * n + k] = project(seg, f);
-    f
-}
+    /// Column `k` of $A$ (and row `k`, by symmetry): the composite inertia of segments `k..n`
+    /// in frame `k` moving with $S_k$, its momentum carried back to each frame `j < k` and
+    /// projected on $S_j$.
+    #[inline(always)]
+    fn column(&mut self, k: usize) {
+        let mut f = self.start(k);
+        for j in (0..k).rev() {
+            f = self.hop(k, j, f);
+        }
+        self.end(k);
+    }
 
-/// Carries column `k`'s momentum `f` from frame `j + 1` to frame `j` and writes $A_{jk}$ and
-/// $A_{kj}$; returns the carried momentum.
-#[inline(always)]
-fn column_hop(
-    segments: &[Segment],
-    sin_cos: &[(f64, f64)],
-    q: &[f64],
-    mass: &mut [f64],
-    k: usize,
-    j: usize,
-    f: Wrench,
-) -> Wrench {
-    let n = segments.len();
-    let f = Placed::new(&segments[j + 1], sin_cos[j + 1], q[j + 1]).wrench_to_parent(f);
-    let x = project(&segments[j], f);
-    mass[k * n + j] = x;
-    mass[j * n + k] = x;
-    f
-}
+    /// Adds segment `k` to the composite (segments `k + 1..n`, now in frame `k`), writes
+    /// $A_{kk}$ and returns the momentum $I^c_k S_k$.
+    #[inline(always)]
+    fn start(&mut self, k: usize) -> Wrench {
+        let n = self.segments.len();
+        let seg = &self.segments[k];
+        // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
+        self.composite = if k + 1 == n {
+            seg.inertia
+        } else {
+            self.composite.add(&seg.inertia)
+        };
+        let f = inertia_times_subspace(seg, &self.composite);
+        self.mass[k * n + k] = project(seg, f);
+        f
+    }
 
-/// Carries the composite inertia of segments `k..n` from frame `k` to frame `k − 1`.
-#[inline(always)]
-fn column_end(
-    segments: &[Segment],
-    sin_cos: &[(f64, f64)],
-    q: &[f64],
-    k: usize,
-    composite: &mut SpatialInertia,
-) {
-    if k > 0 {
-        *composite = Placed::new(&segments[k], sin_cos[k], q[k]).inertia_to_parent(composite);
+    /// Carries column `k`'s momentum `f` from frame `j + 1` to frame `j` and writes $A_{jk}$
+    /// and $A_{kj}$; returns the carried momentum.
+    #[inline(always)]
+    fn hop(&mut self, k: usize, j: usize, f: Wrench) -> Wrench {
+        let n = self.segments.len();
+        let f = self.placed(j + 1).wrench_to_parent(f);
+        let x = project(&self.segments[j], f);
+        self.mass[k * n + j] = x;
+        self.mass[j * n + k] = x;
+        f
+    }
+
+    /// Carries the composite inertia of segments `k..n` from frame `k` to frame `k − 1`.
+    #[inline(always)]
+    fn end(&mut self, k: usize) {
+        if k > 0 {
+            self.composite = self.placed(k).inertia_to_parent(&self.composite);
+        }
     }
 }
