@@ -35,9 +35,9 @@ pub struct Workspace {
     pub(crate) sin_cos: Vec<(f64, f64)>,
     /// Joint motion subspace of each coordinate at the world origin.
     pub(crate) subspace: Vec<Motion>,
-    /// Wrench (inertial minus gravity) of each segment, from the Newton–Euler pass.
     /// World spatial inertias of the segments (the world-frame passes).
     pub(crate) inertia: Vec<SpatialInertia>,
+    /// Wrench (inertial minus gravity) of each segment, from the Newton–Euler pass.
     pub(crate) wrench: Vec<Wrench>,
     /// The segments of a chain that stores none, assembled on each call.
     pub(crate) segments: Vec<Segment>,

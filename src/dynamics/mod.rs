@@ -95,8 +95,8 @@ pub(crate) fn check_result(what: &'static str, values: &[f64]) -> Result<()> {
     check_finite_slice(what, values, values.len())
 }
 
-/// Checks the workspace and `q`, then writes the sines and cosines of the revolute
-/// coordinates into `ws` (the only trigonometry the local-frame algorithms need).
+/// Checks the workspace and `q`, then writes the sines and cosines of the coordinates into
+/// `ws` (the only trigonometry the local-frame algorithms need).
 pub(crate) fn prepare<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &mut Workspace,

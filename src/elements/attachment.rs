@@ -32,7 +32,6 @@ impl Attachment {
         Attachment { frame: None, point }
     }
 
-    /// Checks the point is finite and the frame exists in `chain`; `name` prefixes the message.
     /// Checks the two ends `a` and `b` of the element `name` (as [`check`](Self::check), the
     /// fields named `name.a` and `name.b`).
     pub(crate) fn check_pair<C: MultibodyChain + ?Sized>(
@@ -45,6 +44,7 @@ impl Attachment {
         b.check(&format!("{name}.b"), chain)
     }
 
+    /// Checks the point is finite and the frame exists in `chain`; `name` prefixes the message.
     pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, name: &str, chain: &C) -> Result<()> {
         for (i, v) in self.point.to_array().iter().enumerate() {
             if !v.is_finite() {
