@@ -7,9 +7,9 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use excavator_dynamics::{dynamics, kinematics, test_models, Workspace};
 use std::hint::black_box;
 
-const Q: [f64; 6] = [0.01, 0.02, -0.015, -0.61, -1.40, 2.79];
-const QD: [f64; 6] = [0.1, -0.2, 0.15, 0.5, -0.4, 0.8];
-const TAU: [f64; 6] = [1.2e5, 3.0e3, -2.0e3, 4.0e4, 1.5e4, 2.0e3];
+use excavator_dynamics::test_models::{
+    EXCAVATOR_LIKE_Q as Q, EXCAVATOR_LIKE_QD as QD, EXCAVATOR_LIKE_TAU as TAU,
+};
 
 fn bench(c: &mut Criterion) {
     let chain = test_models::excavator_like();

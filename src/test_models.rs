@@ -129,6 +129,17 @@ pub fn excavator_like() -> SerialChain {
         .expect("excavator_like: constant data is valid (checked by a unit test)")
 }
 
+/// The joint positions at which the benchmarks (`benches/dynamics.rs`,
+/// `benches/dynamics_min.rs`) and `examples/perf_probe.rs` time [`excavator_like`], one set so
+/// that their figures compare: near the paper's pose (boom −0.61, arm −1.40, bucket 2.79 rad)
+/// with a small heave, roll and pitch.
+pub const EXCAVATOR_LIKE_Q: [f64; 6] = [0.01, 0.02, -0.015, -0.61, -1.40, 2.79];
+/// The joint velocities that go with [`EXCAVATOR_LIKE_Q`] (every coordinate moving).
+pub const EXCAVATOR_LIKE_QD: [f64; 6] = [0.1, -0.2, 0.15, 0.5, -0.4, 0.8];
+/// The generalized forces that go with [`EXCAVATOR_LIKE_Q`] (of the machine's magnitude: N for
+/// the heave, N·m for the joints).
+pub const EXCAVATOR_LIKE_TAU: [f64; 6] = [1.2e5, 3.0e3, -2.0e3, 4.0e4, 1.5e4, 2.0e3];
+
 /// [`excavator_like`] under another gravity vector (world axes, m/s²). A tilted gravity makes the
 /// roll and pitch joints do work against it (under vertical gravity the free heave joint lets the
 /// whole machine fall, and gravity does no work on the other coordinates).
