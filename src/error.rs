@@ -198,7 +198,7 @@ impl Error {
 /// entries (a short-circuiting search, or a fold of `is_finite`, costs several per entry).
 #[inline]
 #[allow(clippy::eq_op)] // `x − x` is the point: it is NaN exactly for NaN and ±∞
-pub(crate) fn all_finite(values: &[f64]) -> bool {
+fn all_finite(values: &[f64]) -> bool {
     values.iter().fold(0u64, |bits, x| bits | (x - x).to_bits()) == 0
 }
 
