@@ -27,6 +27,9 @@ pub struct Workspace {
     pub(crate) n_frames: usize,
     /// Coordinate index of each frame's joint (`None` for fixed joints).
     pub(crate) coordinate: Vec<Option<usize>>,
+    /// The segment each frame belongs to: the last coordinate at or upstream of the frame
+    /// (`None` for the frames before the first moving joint, which never move).
+    pub(crate) segment_of_frame: Vec<Option<usize>>,
     /// World placement of each frame, after its joint's motion.
     pub(crate) world_t_frame: Vec<Transform>,
     /// Joint axis of each frame in world axes (zero for fixed joints).
@@ -62,6 +65,12 @@ impl Workspace {
             dof: n,
             n_frames: nf,
             coordinate: (0..nf).map(|i| chain.coordinate_of_frame(i)).collect(),
+            segment_of_frame: (0..nf)
+                .scan(None, |last, i| {
+                    *last = chain.coordinate_of_frame(i).or(*last);
+                    Some(*last)
+                })
+                .collect(),
             world_t_frame: vec![Transform::identity(); nf],
             axis_world: vec![Vec3::zeros(); nf],
             sin_cos: vec![(0.0, 1.0); n],
@@ -106,5 +115,41 @@ impl Workspace {
     /// [`nonlinear_effects`](crate::dynamics::nonlinear_effects) call.
     pub fn bias(&self) -> &[f64] {
         &self.bias
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chain::{Joint, RigidBody, SerialChain};
+
+    /// The segment of each frame is the last coordinate at or before it, against a chain that
+    /// starts and continues with fixed frames (counted by hand).
+    #[test]
+    fn segment_of_frame_is_the_last_coordinate_upstream() {
+        let body = || RigidBody::point_mass(1.0, Vec3::zeros());
+        let chain = SerialChain::builder()
+            .frame("base", Transform::identity(), Joint::fixed(), body())
+            .frame(
+                "a",
+                Transform::identity(),
+                Joint::revolute(Vec3::unit_z()),
+                body(),
+            )
+            .frame("a_tip", Transform::identity(), Joint::fixed(), body())
+            .frame(
+                "b",
+                Transform::identity(),
+                Joint::prismatic(Vec3::unit_x()),
+                body(),
+            )
+            .frame("b_tip", Transform::identity(), Joint::fixed(), body())
+            .build()
+            .unwrap();
+        let ws = Workspace::new(&chain);
+        assert_eq!(
+            ws.segment_of_frame,
+            [None, Some(0), Some(0), Some(1), Some(1)]
+        );
     }
 }

@@ -80,14 +80,14 @@ impl Attachment {
     /// upstream, `0..m` (coordinates are numbered in frame order); 0 for the ground.
     #[inline(always)]
     pub(crate) fn coordinates_through(&self, ws: &Workspace) -> usize {
-        match self.frame {
-            Some(f) => ws.coordinate[..=f]
-                .iter()
-                .rev()
-                .find_map(|c| *c)
-                .map_or(0, |k| k + 1),
-            None => 0,
-        }
+        self.segment(ws).map_or(0, |k| k + 1)
+    }
+
+    /// The segment that carries the point (the last coordinate at or upstream of its frame);
+    /// `None` for the ground and for a frame that no joint moves.
+    #[inline(always)]
+    pub(crate) fn segment(&self, ws: &Workspace) -> Option<usize> {
+        self.frame.and_then(|f| ws.segment_of_frame[f])
     }
 
     /// `add(k, project(∂p/∂q_k))` for the point at world position `p` (from
