@@ -227,3 +227,46 @@ fn bth600_cylinders_act_on_their_joint_only() {
     }
     assert_eq!(cylinders, 3);
 }
+
+/// Two attachment points that coincide (to 1e-12 of their size) leave the line of action
+/// undefined: every evaluation is an `InvalidParameter` naming the element's length, never a
+/// NaN. A spring 1e-9 long (a thousand times the threshold) is still evaluated.
+#[test]
+fn coinciding_points_are_an_error_naming_the_element() {
+    let chain = common::excavator_chain();
+    let q = common::POSE;
+    let mut ws = Workspace::new(&chain);
+    let a = Attachment::on_frame(4, Vec3::new(0.3, 0.1, -0.2));
+    let on_a = world(&chain, &mut ws, a, &q);
+    let sys_at = |offset: f64| {
+        let b = Attachment::ground(on_a + Vec3::new(offset, 0.0, 0.0));
+        let spring = PointSpring::new("tie", a, b, 1e4, 0.5).unwrap();
+        MechanicalSystem::new(chain.clone())
+            .with_element(spring)
+            .unwrap()
+    };
+    for offset in [0.0, 1e-14] {
+        let sys = sys_at(offset);
+        let mut sws = sys.workspace();
+        let mut out = [0.0; 6];
+        let errors = [
+            sys.acceleration(&mut sws, 0.0, &q, &[0.0; 6], &mut out)
+                .unwrap_err(),
+            sys.element_forces_into(&mut sws, 0.0, &q, &[0.0; 6], &mut out)
+                .unwrap_err(),
+            sys.potential(&q).unwrap_err(),
+            sys.elastic_rigidity_matrix(&q).unwrap_err(),
+        ];
+        for e in errors {
+            assert!(
+                matches!(&e, excavator_dynamics::Error::InvalidParameter { name, .. } if name == "tie.length"),
+                "offset {offset}: {e}"
+            );
+        }
+    }
+    let sys = sys_at(1e-9);
+    let mut f = [0.0; 6];
+    sys.element_forces_into(&mut sys.workspace(), 0.0, &q, &[0.0; 6], &mut f)
+        .unwrap();
+    assert!(f.iter().all(|x| x.is_finite()));
+}

@@ -60,7 +60,10 @@ pub(crate) struct Measured {
 
 /// `s.grad[k] = project(∂p/∂q_k)` for the coordinates `coords` (which become `s.coords`) of the
 /// point `at` at world position `p`; returns $\sum_k$ `s.grad[k] qd[k]` for [`Need::Rate`]
-/// (else 0).
+/// (else 0). The Jacobian column of coordinate $k$ at the world point $p$ is its motion subspace
+/// taken at the point, $\omega_k \times p + v_k$ (see
+/// [`add_projected_point_jacobian`](crate::kinematics::add_projected_point_jacobian)); the
+/// loops run over equal-length slices, so they carry no index checks.
 #[inline(always)]
 fn projected_row(
     ws: &Workspace,
@@ -71,16 +74,29 @@ fn projected_row(
     need: Need<'_>,
     s: &mut ElementScratch,
 ) -> f64 {
-    let grad = &mut s.grad;
-    let mut rate = 0.0;
-    at.add_projected_jacobian(ws, coords.clone(), p, project, |k, v| {
-        grad[k] = v;
-        if let Need::Rate(qd) = need {
-            rate += v * qd[k];
+    s.coords = coords.clone();
+    if at.frame.is_none() {
+        // The ground: no coordinate moves it.
+        return 0.0;
+    }
+    let subspace = &ws.subspace[coords.clone()];
+    let grad = &mut s.grad[coords.clone()];
+    match need {
+        Need::Rate(qd) => {
+            let mut rate = 0.0;
+            for ((g, sk), x) in grad.iter_mut().zip(subspace).zip(&qd[coords]) {
+                *g = project(sk.at_point(p));
+                rate += *g * x;
+            }
+            rate
         }
-    });
-    s.coords = coords;
-    rate
+        Need::Gradient | Need::Hessian => {
+            for (g, sk) in grad.iter_mut().zip(subspace) {
+                *g = project(sk.at_point(p));
+            }
+            0.0
+        }
+    }
 }
 
 /// The error of two coinciding attachment points (cold path: the name is formatted only here).
@@ -112,11 +128,13 @@ pub(crate) fn distance<C: MultibodyChain + ?Sized>(
     let pa = a.position(ws);
     let pb = b.position(ws);
     let d = pb - pa;
-    let l = d.norm();
-    let scale = 1.0 + pa.norm() + pb.norm();
-    if l.is_nan() || l <= 1e-12 * scale {
-        return Err(coinciding(name, l));
+    // Coinciding to rounding: l ≤ 1e-12 of the points' size, compared in squares (no square
+    // roots of the positions' norms).
+    let l2 = d.norm_squared();
+    if l2.is_nan() || l2 <= 1e-24 * (1.0 + pa.norm_squared() + pb.norm_squared()) {
+        return Err(coinciding(name, l2.sqrt()));
     }
+    let l = l2.sqrt();
     // ∇l = uᵀ (J_b − J_a), nonzero only after the common ancestor, where the shallower point
     // (the ground sorts first: `None < Some`) does not move: one projected row of the deeper one.
     let u = d.scale(1.0 / l);
