@@ -195,23 +195,28 @@ pub(crate) fn frame_step<C: MultibodyChain + ?Sized>(
             let (s, c) = sin_cos[*k];
             *k += 1;
             // Columns (i, j) mix as [c_i, c_j] ← [c·c_i + s·c_j, c·c_j − s·c_i] for a rotation
-            // about the third axis taken cyclically (x: (1, 2), y: (2, 0), z: (0, 1)).
+            // about the third axis taken cyclically (x: (1, 2), y: (2, 0), z: (0, 1)). Each
+            // axis has its own arm with constant column indices: with indices chosen at run
+            // time the columns had to live in memory, not in registers.
             let axis = joint.axis;
-            let (i, j, n) = if same_bits(axis, Vec3::unit_x()) {
-                (1, 2, 0)
+            let mix = |a: Vec3, b: Vec3| (a.scale(c) + b.scale(s), b.scale(c) - a.scale(s));
+            let [c0, c1, c2] = placement.cols;
+            if same_bits(axis, Vec3::unit_x()) {
+                let (m1, m2) = mix(c1, c2);
+                placement.cols = [c0, m1, m2];
+                c0
             } else if same_bits(axis, Vec3::unit_y()) {
-                (2, 0, 1)
+                let (m2, m0) = mix(c2, c0);
+                placement.cols = [m0, c1, m2];
+                c1
             } else if same_bits(axis, Vec3::unit_z()) {
-                (0, 1, 2)
+                let (m0, m1) = mix(c0, c1);
+                placement.cols = [m0, m1, c2];
+                c2
             } else {
                 placement.post_multiply(&rot_axis_sin_cos(axis, s, c));
-                return placement.rotate(axis);
-            };
-            let cols = &mut placement.cols;
-            let (a, b) = (cols[i], cols[j]);
-            cols[i] = a.scale(c) + b.scale(s);
-            cols[j] = b.scale(c) - a.scale(s);
-            cols[n]
+                placement.rotate(axis)
+            }
         }
         JointKind::Prismatic => {
             let qk = q[*k];
