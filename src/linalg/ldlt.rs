@@ -91,9 +91,10 @@ pub(crate) fn ldlt_solve_in_place(f: &[f64], n: usize, b: &mut [f64]) {
 }
 
 /// [`ldlt_factor_in_place`] for a size `N` known at compile time (the six coordinates of the
-/// excavator): the same operations in the same order, so the same rounding, on a local copy of
-/// the lower triangle with fully unrolled loops (at 6 × 6 the loop control of the generic kernel
-/// costs more than the arithmetic). `a.len() == N·N` is the caller's.
+/// excavator): the same recurrence on a local copy of the lower triangle with fully unrolled
+/// loops (at 6 × 6 the loop control of the generic kernel costs more than the arithmetic),
+/// arranged for a shorter chain from pivot to pivot (see [`ldlt_factor_local`]).
+/// `a.len() == N·N` is the caller's.
 // Index loops on purpose: the iterator form (`split_at_mut` at the runtime `j`) is not fully
 // unrolled and costs about 370 more instructions per 6 × 6 factorization (callgrind).
 #[allow(clippy::needless_range_loop)]
@@ -106,18 +107,27 @@ fn ldlt_factor_fixed<const N: usize>(a: &mut [f64], what: &'static str) -> Resul
 
 /// The factor of the `N × N` lower triangle of `a` as local columns `m[j][i]` (column `j`, row
 /// `i ≥ j`; the rest is zero).
+///
+/// The recurrence is the module's, arranged for the chain of dependent operations from one pivot
+/// to the next: the columns stay unscaled ($u_{ij} = l_{ij} d_j$) until the end, and the update
+/// of column `j` by column `k` takes $l_{jk} = u_{jk} \cdot (1/d_k)$ as it goes, so two
+/// products and a subtraction follow each reciprocal on that chain, where scaling the column
+/// and multiplying back by $d_k$ ($l_{jk} d_k$, as the generic kernel does) took three. The
+/// rounding differs from the generic kernel's in the last bits. Criterion medians and A/B runs
+/// of `perf_probe` are in docs/performance.md.
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn ldlt_factor_local<const N: usize>(a: &[f64], what: &'static str) -> Result<[[f64; N]; N]> {
     let mut m = [[0.0; N]; N];
+    let mut inv = [0.0; N];
     for (j, col) in m.iter_mut().enumerate() {
         col[j..].copy_from_slice(&a[j * N + j..(j + 1) * N]);
     }
     for j in 0..N {
         for k in 0..j {
-            let t = m[k][j] * m[k][k];
+            let l = m[k][j] * inv[k];
             for i in j..N {
-                m[j][i] -= m[k][i] * t;
+                m[j][i] -= m[k][i] * l;
             }
         }
         let d = m[j][j];
@@ -128,9 +138,11 @@ fn ldlt_factor_local<const N: usize>(a: &[f64], what: &'static str) -> Result<[[
                 pivot: d,
             });
         }
-        let inv = 1.0 / d;
-        for x in &mut m[j][j + 1..] {
-            *x *= inv;
+        inv[j] = 1.0 / d;
+    }
+    for j in 0..N {
+        for i in j + 1..N {
+            m[j][i] *= inv[j];
         }
     }
     Ok(m)
