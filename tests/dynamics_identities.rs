@@ -208,7 +208,8 @@ use uncached::Uncached;
 
 /// The stored segments (a fixed platform frame merged into the pitch frame's body) against the
 /// provided per-call combination, and both against the energy assembly over the individual
-/// bodies; `with_body` on the fixed frame must refresh the stored segment. Same rounding budget
+/// bodies; `with_body` on the fixed frame must refresh the stored segment. The stored offset
+/// flags of the forward kinematics against the provided test, bit for bit. Same rounding budget
 /// as `mass_matrix_equals_energy_assembly`: 1e-12 relative to max|A| (and to max|c + g|).
 #[test]
 fn segment_bodies_stored_and_provided_agree() {
@@ -223,6 +224,11 @@ fn segment_bodies_stored_and_provided_agree() {
     );
     for chain in [tilted(), tilted().with_body(platform, heavier).unwrap()] {
         let uncached = Uncached(chain.clone());
+        // Both kinds of offset occur (the platform's slew is a rotation).
+        let flags: Vec<bool> = (0..chain.n_frames())
+            .map(|f| chain.offset_is_translation(f))
+            .collect();
+        assert!(flags.contains(&true) && flags.contains(&false), "{flags:?}");
         let mut ws = Workspace::new(&chain);
         let mut wu = Workspace::new(&uncached);
         for q in [Q, [-0.2, 0.4, -0.3, 0.5, -2.0, 1.0]] {
@@ -241,6 +247,18 @@ fn segment_bodies_stored_and_provided_agree() {
             let scale = max_abs(ws.bias());
             for (x, y) in ws.bias().iter().zip(wu.bias()) {
                 assert!((x - y).abs() <= 1e-12 * scale, "c + g {x} vs {y}");
+            }
+            // The forward kinematics reads the chain's stored offset flags
+            // (`offset_is_translation`) or tests each offset (the provided method): the same
+            // arithmetic, so the same bits.
+            excavator_dynamics::kinematics::forward_kinematics(&chain, &mut ws, &q).unwrap();
+            excavator_dynamics::kinematics::forward_kinematics(&uncached, &mut wu, &q).unwrap();
+            for f in 0..chain.n_frames() {
+                assert_eq!(ws.world_t_frame(f), wu.world_t_frame(f), "frame {f}");
+                assert_eq!(
+                    chain.offset_is_translation(f),
+                    uncached.offset_is_translation(f)
+                );
             }
         }
     }

@@ -94,6 +94,17 @@ pub trait MultibodyChain {
         None
     }
 
+    /// Whether frame `i`'s fixed offset ([`parent_t_joint`](Self::parent_t_joint)) is a pure
+    /// translation: its rotation is the identity bit for bit (a `-0.0` entry counts as not the
+    /// identity), so the forward kinematics skips the rotation product.
+    ///
+    /// The provided implementation tests the matrix on every call; [`SerialChain`] answers from
+    /// a flag set when it was built. An implementation must agree with the provided one.
+    #[inline]
+    fn offset_is_translation(&self, i: usize) -> bool {
+        self.parent_t_joint(i).rotation.is_identity_bits()
+    }
+
     /// Total mass of all bodies, kg.
     fn total_mass(&self) -> f64 {
         (0..self.n_frames()).map(|i| self.body(i).mass).sum()

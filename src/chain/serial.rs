@@ -8,6 +8,8 @@ use crate::spatial::{Transform, Vec3};
 struct Frame {
     name: String,
     parent_t_joint: Transform,
+    /// `parent_t_joint.rotation.is_identity_bits()`, set once.
+    offset_is_translation: bool,
     joint: Joint,
     body: RigidBody,
 }
@@ -96,6 +98,10 @@ impl MultibodyChain for SerialChain {
         &self.frames[i].body
     }
     #[inline]
+    fn offset_is_translation(&self, i: usize) -> bool {
+        self.frames[i].offset_is_translation
+    }
+    #[inline]
     fn gravity(&self) -> Vec3 {
         self.gravity
     }
@@ -136,6 +142,7 @@ impl SerialChainBuilder {
     ) -> Self {
         self.frames.push(Frame {
             name: name.into(),
+            offset_is_translation: parent_t_joint.rotation.is_identity_bits(),
             parent_t_joint,
             joint,
             body,

@@ -289,6 +289,10 @@ impl MultibodyChain for Excavator {
         self.chain().body(i)
     }
     #[inline]
+    fn offset_is_translation(&self, i: usize) -> bool {
+        self.chain().offset_is_translation(i)
+    }
+    #[inline]
     fn gravity(&self) -> Vec3 {
         self.chain().gravity()
     }

@@ -186,7 +186,7 @@ pub(crate) fn frame_step<C: MultibodyChain + ?Sized>(
     let joint = chain.joint(i);
     let offset = chain.parent_t_joint(i);
     placement.origin += placement.rotate(offset.translation);
-    if !is_identity(&offset.rotation) {
+    if !chain.offset_is_translation(i) {
         placement.post_multiply(&offset.rotation);
     }
     match joint.kind {
@@ -226,24 +226,6 @@ pub(crate) fn frame_step<C: MultibodyChain + ?Sized>(
             a
         }
     }
-}
-
-/// Bitwise test for the identity matrix: one branch instead of nine (a `-0.0` entry counts as
-/// "not identity", which only selects the general, equally exact path).
-#[inline(always)]
-fn is_identity(r: &Mat3) -> bool {
-    let one = 1.0_f64.to_bits();
-    let m = &r.m;
-    ((m[0][0].to_bits() ^ one)
-        | (m[1][1].to_bits() ^ one)
-        | (m[2][2].to_bits() ^ one)
-        | m[0][1].to_bits()
-        | m[0][2].to_bits()
-        | m[1][0].to_bits()
-        | m[1][2].to_bits()
-        | m[2][0].to_bits()
-        | m[2][1].to_bits())
-        == 0
 }
 
 /// Bitwise equality of two vectors (one branch).

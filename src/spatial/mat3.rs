@@ -174,6 +174,26 @@ impl<T: Float> Mat3<T> {
     }
 }
 
+impl Mat3 {
+    /// Bitwise test for the identity matrix: one branch instead of nine (a `-0.0` entry counts
+    /// as "not identity", which only selects the general, equally exact path).
+    #[inline(always)]
+    pub(crate) fn is_identity_bits(&self) -> bool {
+        let one = 1.0_f64.to_bits();
+        let m = &self.m;
+        ((m[0][0].to_bits() ^ one)
+            | (m[1][1].to_bits() ^ one)
+            | (m[2][2].to_bits() ^ one)
+            | m[0][1].to_bits()
+            | m[0][2].to_bits()
+            | m[1][0].to_bits()
+            | m[1][2].to_bits()
+            | m[2][0].to_bits()
+            | m[2][1].to_bits())
+            == 0
+    }
+}
+
 impl<T: Float> Add for Mat3<T> {
     type Output = Self;
     #[inline]
