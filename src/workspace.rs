@@ -127,23 +127,19 @@ mod tests {
     /// starts and continues with fixed frames (counted by hand).
     #[test]
     fn segment_of_frame_is_the_last_coordinate_upstream() {
-        let body = || RigidBody::point_mass(1.0, Vec3::zeros());
-        let chain = SerialChain::builder()
-            .frame("base", Transform::identity(), Joint::fixed(), body())
-            .frame(
-                "a",
-                Transform::identity(),
-                Joint::revolute(Vec3::unit_z()),
-                body(),
-            )
-            .frame("a_tip", Transform::identity(), Joint::fixed(), body())
-            .frame(
-                "b",
-                Transform::identity(),
-                Joint::prismatic(Vec3::unit_x()),
-                body(),
-            )
-            .frame("b_tip", Transform::identity(), Joint::fixed(), body())
+        let frames = [
+            ("base", Joint::fixed()),
+            ("a", Joint::revolute(Vec3::unit_z())),
+            ("a_tip", Joint::fixed()),
+            ("b", Joint::prismatic(Vec3::unit_x())),
+            ("b_tip", Joint::fixed()),
+        ];
+        let chain = frames
+            .into_iter()
+            .fold(SerialChain::builder(), |b, (name, joint)| {
+                let body = RigidBody::point_mass(1.0, Vec3::zeros());
+                b.frame(name, Transform::identity(), joint, body)
+            })
             .build()
             .unwrap();
         let ws = Workspace::new(&chain);
