@@ -317,9 +317,10 @@ pub fn point_jacobian<C: MultibodyChain + ?Sized>(
 /// line's direction `|c| c.dot(u)`, or a force's generalized force $J_v^\mathsf{T} F$ with
 /// `|c| c.dot(f)`) without storing the 3×n Jacobian. `p` is the point's world position from the
 /// last [`forward_kinematics`] (or the dynamics' pass), whose motion subspaces
-/// $S_k = (\omega_k, v_k)$ it reads: the Jacobian column is $\omega_k \times p + v_k$ (for a
-/// revolute joint $a \times (p - o)$, as in [`point_jacobian`]), with no branch on the joint
-/// kind; inlined, the components a projection does not read are never computed.
+/// $S_k = (\omega_k, v_k)$ it reads: the Jacobian column is the subspace taken at the point,
+/// $\omega_k \times p + v_k$ (`Motion::at_point`; for a revolute joint $a \times (p - o)$, as in
+/// [`point_jacobian`]), with no branch on the joint kind; inlined, the components a projection
+/// does not read are never computed.
 ///
 /// Coordinates are numbered in frame order, so the joints of frames `0..=f` carry the
 /// coordinates `0..m` for some `m`: the whole row of a point of frame `f` is `coords = 0..m`, and
@@ -337,7 +338,7 @@ pub(crate) fn add_projected_point_jacobian(
     mut add: impl FnMut(usize, f64),
 ) {
     for (k, s) in coords.clone().zip(&ws.subspace[coords]) {
-        add(k, project(s.ang.cross(p) + s.lin));
+        add(k, project(s.at_point(p)));
     }
 }
 
