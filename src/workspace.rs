@@ -3,7 +3,7 @@
 //! This is Pinocchio's Model/Data split: the chain is immutable data, the workspace is sized once
 //! for it by [`Workspace::new`] and reused for every call, so the inner loop allocates nothing.
 
-use crate::chain::{MultibodyChain, Segment};
+use crate::chain::{segments_of_frames, MultibodyChain, Segment};
 use crate::spatial::{Motion, SpatialInertia, Transform, Vec3, Wrench};
 use faer::MatRef;
 
@@ -65,12 +65,7 @@ impl Workspace {
             dof: n,
             n_frames: nf,
             coordinate: (0..nf).map(|i| chain.coordinate_of_frame(i)).collect(),
-            segment_of_frame: (0..nf)
-                .scan(None, |last, i| {
-                    *last = chain.coordinate_of_frame(i).or(*last);
-                    Some(*last)
-                })
-                .collect(),
+            segment_of_frame: segments_of_frames(chain),
             world_t_frame: vec![Transform::identity(); nf],
             axis_world: vec![Vec3::zeros(); nf],
             sin_cos: vec![(0.0, 1.0); n],

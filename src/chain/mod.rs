@@ -29,6 +29,17 @@ pub use serial::{SerialChain, SerialChainBuilder};
 
 use crate::spatial::{Transform, Vec3};
 
+/// The segment of each frame of `chain`: the last coordinate at or upstream of the frame
+/// (`None` before the first coordinate). Points of frames with the same segment move together.
+pub(crate) fn segments_of_frames<C: MultibodyChain + ?Sized>(chain: &C) -> Vec<Option<usize>> {
+    (0..chain.n_frames())
+        .scan(None, |last, i| {
+            *last = chain.coordinate_of_frame(i).or(*last);
+            Some(*last)
+        })
+        .collect()
+}
+
 /// Standard gravity, m/s² (ISO 80000-3), along +z: the world z axis points down.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 

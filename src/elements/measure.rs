@@ -99,10 +99,19 @@ fn projected_row(
     }
 }
 
+/// Whether two points whose squared distance is `l2` coincide to rounding: $l \le 10^{-12}$
+/// of their size, with `size2` $= 1 + \lvert p_a\rvert^2 + \lvert p_b\rvert^2$ (m², the
+/// positions from any origin near the points), compared in squares (no square roots). NaN
+/// counts as coinciding.
+#[inline(always)]
+pub(crate) fn coincide(l2: f64, size2: f64) -> bool {
+    l2.is_nan() || l2 <= 1e-24 * size2
+}
+
 /// The error of two coinciding attachment points (cold path: the name is formatted only here).
 #[cold]
 #[inline(never)]
-fn coinciding(name: &str, l: f64) -> Error {
+pub(crate) fn coinciding(name: &str, l: f64) -> Error {
     Error::invalid(
         format!("{name}.length"),
         l,
@@ -128,10 +137,8 @@ pub(crate) fn distance<C: MultibodyChain + ?Sized>(
     let pa = a.position(ws);
     let pb = b.position(ws);
     let d = pb - pa;
-    // Coinciding to rounding: l ≤ 1e-12 of the points' size, compared in squares (no square
-    // roots of the positions' norms).
     let l2 = d.norm_squared();
-    if l2.is_nan() || l2 <= 1e-24 * (1.0 + pa.norm_squared() + pb.norm_squared()) {
+    if coincide(l2, 1.0 + pa.norm_squared() + pb.norm_squared()) {
         return Err(coinciding(name, l2.sqrt()));
     }
     let l = l2.sqrt();
@@ -285,11 +292,18 @@ impl SpringLaw {
         }
     }
 
+    /// The force along the measure, $k (s - s_0) + c\,\dot s$ (its generalized force is minus
+    /// this times $\nabla s$).
+    #[inline(always)]
+    pub(crate) fn magnitude(&self, m: Measured) -> f64 {
+        self.stiffness * (m.value - self.free) + self.damping * m.rate
+    }
+
     /// `f −= (k (s − s0) + c ṡ) ∇s`: the elastic and damping generalized force, for a measure
     /// evaluated with [`Need::Rate`].
     #[inline(always)]
     pub(crate) fn add_forces(&self, m: Measured, sc: &ElementScratch, f: &mut [f64]) {
-        let mag = self.stiffness * (m.value - self.free) + self.damping * m.rate;
+        let mag = self.magnitude(m);
         let r = sc.coords.clone();
         for (fi, ds) in f[r.clone()].iter_mut().zip(&sc.grad[r]) {
             *fi -= mag * ds;

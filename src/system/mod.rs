@@ -83,7 +83,7 @@ pub use ode::MechanicalOde;
 pub use workspace::SystemWorkspace;
 
 use crate::chain::MultibodyChain;
-use crate::elements::Element;
+use crate::elements::{Element, ForcePlan};
 use crate::error::{check_finite_slice, Error, Result};
 use crate::kinematics::{check_workspace, forward_kinematics};
 
@@ -92,6 +92,8 @@ use crate::kinematics::{check_workspace, forward_kinematics};
 pub struct MechanicalSystem<C: MultibodyChain> {
     chain: C,
     elements: Vec<Element>,
+    /// The elements compiled for the right-hand side (`elements/plan.rs`).
+    plan: ForcePlan,
 }
 
 impl<C: MultibodyChain> MechanicalSystem<C> {
@@ -100,6 +102,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         MechanicalSystem {
             chain,
             elements: Vec::new(),
+            plan: ForcePlan::default(),
         }
     }
 
@@ -119,6 +122,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     pub fn add_element(&mut self, element: impl Into<Element>) -> Result<()> {
         let element = element.into();
         element.check(&self.chain)?;
+        self.plan.add(&self.chain, self.elements.len(), &element);
         self.elements.push(element);
         Ok(())
     }

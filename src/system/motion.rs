@@ -16,18 +16,16 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         qd: &[f64],
     ) -> Result<()> {
         ws.force.fill(0.0);
-        for e in &self.elements {
-            e.add_forces(
-                &self.chain,
-                &ws.dynamics,
-                t,
-                q,
-                qd,
-                &mut ws.elements,
-                &mut ws.force,
-            )?;
-        }
-        Ok(())
+        self.plan.add_forces(
+            &self.elements,
+            &self.chain,
+            &ws.dynamics,
+            t,
+            q,
+            qd,
+            &mut ws.elements,
+            &mut ws.force,
+        )
     }
 
     /// The generalized forces of all elements, $D - \partial V_{el}/\partial q - C(q)\dot q$, into

@@ -1,0 +1,427 @@
+//! The elements' right-hand-side forces $D - \partial V_{el}/\partial q - C\dot q$ in closed
+//! forms, compiled once per element ([`ForcePlan`]).
+//!
+//! [`Element::add_forces`] evaluates an element on its own: world positions of its points from
+//! the frame placements, then its gradient row from the motion subspaces (`measure.rs`). Two
+//! kinds of element have an exact form that needs much less, and the equations of motion
+//! evaluate them that way; every other element (and every other quantity: potential,
+//! rigidity, damping matrices, the forces of one element) goes through [`Element`].
+//!
+//! **A distance across one revolute joint.** The distance of two points depends only on the
+//! coordinates of the joints between their frames (`measure.rs`). When that is one revolute
+//! coordinate $k$ (a cylinder between the two bodies its joint connects, a spring across a
+//! hinge), write both points in the frame of the shallower point $a$: the deeper point is
+//! $P\,R(q_k)\,b + t$, with $b$ its position in the joint's frame, $(P, t)$ the fixed placement
+//! of the joint frame before its rotation and $R = I + s E + (1 - c) E^2$ the kinematics'
+//! rotation about the axis $e$ ($E x = e \times x$; $c, s = \cos q_k, \sin q_k$). So
+//!
+//! $$ d(q_k) = P R(q_k) b + t - a = w + c\,u + s\,v,\qquad
+//!    w = P\bigl(b + e \times (e \times b)\bigr) + t - a,\quad
+//!    u = -P\,e \times (e \times b),\quad v = P\,e \times b, $$
+//!
+//! and
+//!
+//! $$ l = \lvert d \rvert,\qquad \frac{\partial l}{\partial q_k} = \frac{d \cdot (c\,v - s\,u)}{l},
+//!    \qquad \dot l = \frac{\partial l}{\partial q_k}\,\dot q_k: $$
+//!
+//! three constant vectors and the joint's sine and cosine from the kinematic pass, no frame
+//! placement. (For a unit axis $\lvert d\rvert^2 = \alpha + \beta\cos q_k + \gamma \sin q_k$,
+//! the law of cosines by which the excavator literature writes its cylinder lengths.) The
+//! force acts on coordinate $k$ alone: $f_k \mathrel{-}= (k_e (l - l_0) + c_e \dot l)\,
+//! \partial l / \partial q_k$. A cylinder's stroke and the coincidence of the points are
+//! checked as in [`Element::add_forces`], with the same errors.
+//!
+//! **The supports of one frame.** A support's height $z_i = r_3 \cdot p_i + o_z$ and its rate
+//! $\dot z_i$ are affine in its point $p_i$ (frame coordinates; $r_3$ the third row of the
+//! frame's rotation, $o$ its origin), and its gradient row on coordinate $j$ is
+//! $\partial z_i / \partial q_j = (\omega_j \times p^w_i + v_j)_z$ with $S_j = (\omega_j, v_j)$
+//! the motion subspace and $p^w_i$ the world point. So with $\mu_i = k_i (z_i - z_{0,i}) +
+//! c_i \dot z_i$, $W = \sum_i \mu_i$ and $P = \sum_i \mu_i p^w_i = R \sum_i \mu_i p_i + W o$,
+//!
+//! $$ f_j \mathrel{-}= \sum_i \mu_i \frac{\partial z_i}{\partial q_j}
+//!    = \omega_{j,x} P_y - \omega_{j,y} P_x + v_{j,z} W, $$
+//!
+//! one row for the whole group instead of one per support. The rate comes from the frame's
+//! twist $V = \sum_{j} S_j \dot q_j = (\omega, v)$:
+//! $\dot z_i = (v + \omega \times p^w_i)_z = \rho \cdot p_i + \rho_0$ with
+//! $\rho = \omega_x r_2 - \omega_y r_1$, $\rho_0 = v_z + \omega_x o_y - \omega_y o_x$. As
+//! $\mu_i$ is affine in $p_i$, $W$ and $\sum_i \mu_i p_i$ are sums over the group's moments,
+//! formed once:
+//!
+//! $$ W = r_3 \cdot K_1 + K_0 o_z - Z_0 + \rho \cdot C_1 + C_0 \rho_0,\qquad
+//!    \sum_i \mu_i p_i = K_2 r_3 + K_1 o_z - Z_1 + C_2 \rho + C_1 \rho_0, $$
+//!
+//! with the stiffness moments $K_0 = \sum k_i$, $K_1 = \sum k_i p_i$,
+//! $K_2 = \sum k_i p_i p_i^\mathsf{T}$ (those that fix the paper's base block of $B$, see
+//! docs/model.md), the damping moments $C_0, C_1, C_2$ alike and the preload moments
+//! $Z_0 = \sum k_i z_{0,i}$, $Z_1 = \sum k_i z_{0,i} p_i$: the cost does not grow with the
+//! number of supports.
+//!
+//! The sums run in another order than element by element, so the forces agree with
+//! [`Element::add_forces`] to rounding, not bit for bit (a test checks both on random states).
+//! Each height is the difference of a position and a free height of the order of the
+//! frame's size, in both forms, so both carry the same absolute rounding.
+
+use super::measure::{coincide, coinciding, Measured, SpringLaw};
+use super::{Attachment, Element, ElementScratch};
+use crate::chain::{segments_of_frames, JointKind, MultibodyChain};
+use crate::error::Result;
+use crate::spatial::{Mat3, Motion, Transform, Vec3};
+use crate::workspace::Workspace;
+
+/// The elements of a system compiled for the right-hand side (see the
+/// [module documentation](self)).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ForcePlan {
+    /// The supports, one group per frame.
+    supports: Vec<SupportGroup>,
+    /// The distance elements across one revolute joint.
+    hinges: Vec<HingeDistance>,
+    /// The indices of the elements evaluated on their own.
+    others: Vec<usize>,
+}
+
+impl ForcePlan {
+    /// Adds `element`, the system's element number `index`, to the plan.
+    pub(crate) fn add<C: MultibodyChain + ?Sized>(
+        &mut self,
+        chain: &C,
+        index: usize,
+        element: &Element,
+    ) {
+        let hinge = match element {
+            Element::Support(e) => {
+                let Some(frame) = e.attachment().frame else {
+                    // On the ground: a constant height, no force; the element says so itself.
+                    self.others.push(index);
+                    return;
+                };
+                let (point, law) = (e.attachment().point, e.law());
+                match self.supports.iter_mut().find(|g| g.frame == frame) {
+                    Some(g) => g.add(point, law),
+                    None => {
+                        let coordinates = segments_of_frames(chain)[frame].map_or(0, |k| k + 1);
+                        let mut g = SupportGroup::new(frame, coordinates);
+                        g.add(point, law);
+                        self.supports.push(g);
+                    }
+                }
+                return;
+            }
+            Element::PointSpring(e) => {
+                HingeDistance::compile(chain, index, e.a(), e.b(), *e.law(), None)
+            }
+            Element::Cylinder(e) => {
+                let stroke = Some([e.spec().min_length(), e.spec().max_length()]);
+                HingeDistance::compile(chain, index, e.a(), e.b(), *e.law(), stroke)
+            }
+            Element::JointSpring(_) | Element::PointForce(_) => None,
+        };
+        match hinge {
+            Some(h) => self.hinges.push(h),
+            None => self.others.push(index),
+        }
+    }
+
+    /// `f += D − ∂V_el/∂q − C q̇` of all `elements` (those the plan was compiled from) at the
+    /// kinematics in `ws` (placements, motion subspaces and joint sines and cosines at `q`).
+    ///
+    /// # Errors
+    /// As [`Element::add_forces`]: if any element fails, the first failing one in insertion
+    /// order (the elements are then evaluated one by one to find it, on the cold path).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(crate) fn add_forces<C: MultibodyChain + ?Sized>(
+        &self,
+        elements: &[Element],
+        chain: &C,
+        ws: &Workspace,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        sc: &mut ElementScratch,
+        f: &mut [f64],
+    ) -> Result<()> {
+        for g in &self.supports {
+            g.add_forces(ws, qd, f);
+        }
+        let mut result = Ok(());
+        for h in &self.hinges {
+            result = h.add_forces(elements, ws, qd, f);
+            if result.is_err() {
+                break;
+            }
+        }
+        if result.is_ok() {
+            for &i in &self.others {
+                result = elements[i].add_forces(chain, ws, t, q, qd, sc, f);
+                if result.is_err() {
+                    break;
+                }
+            }
+        }
+        match result {
+            Ok(()) => Ok(()),
+            Err(e) => Err(first_error(elements, chain, ws, t, q, qd, sc, f, e)),
+        }
+    }
+}
+
+/// The error of the first element in insertion order that fails on its own, `found` if none
+/// does (a length on a stroke limit to rounding, which the two forms can round apart). Cold
+/// path; `f` is left undefined.
+#[cold]
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn first_error<C: MultibodyChain + ?Sized>(
+    elements: &[Element],
+    chain: &C,
+    ws: &Workspace,
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+    sc: &mut ElementScratch,
+    f: &mut [f64],
+    found: crate::Error,
+) -> crate::Error {
+    elements
+        .iter()
+        .find_map(|e| e.add_forces(chain, ws, t, q, qd, sc, f).err())
+        .unwrap_or(found)
+}
+
+/// A distance element whose two points are one revolute coordinate apart:
+/// $d = w + c\,u + s\,v$ in the shallower point's frame.
+#[derive(Debug, Clone)]
+struct HingeDistance {
+    /// The element's index (for its errors).
+    element: usize,
+    coordinate: usize,
+    w: Vec3,
+    u: Vec3,
+    v: Vec3,
+    /// $1 + \lvert a\rvert^2 + (\lvert w + a\rvert + \lvert u\rvert + \lvert v\rvert)^2$: the
+    /// squared size of the two points (the deeper one is at most $\lvert w + a\rvert +
+    /// \lvert u\rvert + \lvert v\rvert$ from the origin) for the coincidence test.
+    size2: f64,
+    law: SpringLaw,
+    /// The cylinder's stroke $\lbrack l_{\min}, l_{\max}\rbrack$, if any.
+    stroke: Option<[f64; 2]>,
+}
+
+impl HingeDistance {
+    /// The closed form of the distance from `a` to `b`, if one revolute coordinate separates
+    /// their frames.
+    fn compile<C: MultibodyChain + ?Sized>(
+        chain: &C,
+        element: usize,
+        a: Attachment,
+        b: Attachment,
+        law: SpringLaw,
+        stroke: Option<[f64; 2]>,
+    ) -> Option<Self> {
+        let segment = segments_of_frames(chain);
+        let seg = |at: &Attachment| at.frame.and_then(|f| segment[f]);
+        // The ground sorts first (`None < Some`), as in `measure::distance`.
+        let (near, far) = if seg(&b) >= seg(&a) { (a, b) } else { (b, a) };
+        let coordinate = seg(&far)?;
+        if seg(&near) != coordinate.checked_sub(1) {
+            return None;
+        }
+        let joint_frame = chain.frame_of_coordinate(coordinate)?;
+        let joint = chain.joint(joint_frame);
+        if joint.kind != JointKind::Revolute {
+            return None;
+        }
+        // The joint frame before its rotation, in the near point's frame (the world for the
+        // ground): the fixed offsets from there, every joint between them fixed.
+        let first = near.frame.map_or(0, |f| f + 1);
+        let pre = (first..=joint_frame).fold(Transform::identity(), |t, i| {
+            t.compose(chain.parent_t_joint(i))
+        });
+        // The far point in the joint's frame (after its rotation).
+        let far_frame = far.frame?;
+        let b = (joint_frame + 1..=far_frame)
+            .fold(Transform::identity(), |t, i| {
+                t.compose(chain.parent_t_joint(i))
+            })
+            .transform_point(far.point);
+        let e = joint.axis;
+        let exb = e.cross(b);
+        let ee_b = e.cross(exb);
+        let p = |x: Vec3| pre.transform_vector(x);
+        let w = pre.transform_point(b + ee_b) - near.point;
+        let (u, v) = (-p(ee_b), p(exb));
+        let far_max = (w + near.point).norm() + u.norm() + v.norm();
+        Some(HingeDistance {
+            element,
+            coordinate,
+            w,
+            u,
+            v,
+            size2: 1.0 + near.point.norm_squared() + far_max * far_max,
+            law,
+            stroke,
+        })
+    }
+
+    #[inline(always)]
+    fn add_forces(
+        &self,
+        elements: &[Element],
+        ws: &Workspace,
+        qd: &[f64],
+        f: &mut [f64],
+    ) -> Result<()> {
+        let k = self.coordinate;
+        let (s, c) = ws.sin_cos[k];
+        let d = self.w + self.u.scale(c) + self.v.scale(s);
+        let l2 = d.norm_squared();
+        if coincide(l2, self.size2) {
+            return Err(coinciding(elements[self.element].name(), l2.sqrt()));
+        }
+        let l = l2.sqrt();
+        if let Some([lo, hi]) = self.stroke {
+            if !(l >= lo && l <= hi) {
+                return Err(out_of_stroke(&elements[self.element], l));
+            }
+        }
+        let grad = d.dot(self.v.scale(c) - self.u.scale(s)) / l;
+        let mag = self.law.magnitude(Measured {
+            value: l,
+            rate: grad * qd[k],
+        });
+        f[k] -= mag * grad;
+        Ok(())
+    }
+}
+
+/// The out-of-stroke error of `element` (a cylinder) at length `l` (cold path).
+#[cold]
+#[inline(never)]
+fn out_of_stroke(element: &Element, l: f64) -> crate::Error {
+    match element {
+        Element::Cylinder(e) => e.out_of_stroke(l),
+        _ => unreachable!("only cylinders have a stroke"),
+    }
+}
+
+/// The supports of one frame as one elastic foundation: the stiffness and damping moments
+/// of their points (frame coordinates, see the [module documentation](self)).
+#[derive(Debug, Clone)]
+struct SupportGroup {
+    frame: usize,
+    /// The coordinates that move the frame: `0..coordinates`.
+    coordinates: usize,
+    /// $\sum k_i$, $\sum k_i p_i$, $\sum k_i p_i p_i^\mathsf{T}$.
+    stiffness: Moments,
+    /// $\sum c_i$, $\sum c_i p_i$, $\sum c_i p_i p_i^\mathsf{T}$.
+    damping: Moments,
+    /// $\sum k_i z_{0,i}$, $\sum k_i z_{0,i} p_i$: the preload moments.
+    free: (f64, Vec3),
+}
+
+/// The zeroth, first and second moments $\sum w_i$, $\sum w_i p_i$, $\sum w_i p_i p_i^\mathsf{T}$
+/// of weights $w_i$ at points $p_i$.
+#[derive(Debug, Clone, Copy)]
+struct Moments {
+    sum: f64,
+    first: Vec3,
+    second: Mat3,
+}
+
+impl Moments {
+    fn zero() -> Self {
+        Moments {
+            sum: 0.0,
+            first: Vec3::zeros(),
+            second: Mat3::zeros(),
+        }
+    }
+
+    fn add(&mut self, weight: f64, p: Vec3) {
+        self.sum += weight;
+        self.first += p.scale(weight);
+        self.second = self.second + Mat3::outer(p, p.scale(weight));
+    }
+
+    /// $\sum_i w_i (r \cdot p_i + r_0)$ and $\sum_i w_i (r \cdot p_i + r_0)\, p_i$ for an
+    /// affine function $r \cdot p + r_0$ of the point.
+    #[inline(always)]
+    fn weigh(&self, r: Vec3, r0: f64) -> (f64, Vec3) {
+        (
+            r.dot(self.first) + self.sum * r0,
+            self.second.mul_vec(r) + self.first.scale(r0),
+        )
+    }
+}
+
+impl SupportGroup {
+    fn new(frame: usize, coordinates: usize) -> Self {
+        SupportGroup {
+            frame,
+            coordinates,
+            stiffness: Moments::zero(),
+            damping: Moments::zero(),
+            free: (0.0, Vec3::zeros()),
+        }
+    }
+
+    fn add(&mut self, point: Vec3, law: &SpringLaw) {
+        self.stiffness.add(law.stiffness, point);
+        self.damping.add(law.damping, point);
+        self.free.0 += law.stiffness * law.free;
+        self.free.1 += point.scale(law.stiffness * law.free);
+    }
+
+    #[inline(always)]
+    fn add_forces(&self, ws: &Workspace, qd: &[f64], f: &mut [f64]) {
+        let m = self.coordinates;
+        let (subspace, qd) = (&ws.subspace[..m], &qd[..m]);
+        let placement = &ws.world_t_frame[self.frame];
+        let [r1, r2, r3] = placement.rotation.m.map(Vec3::from_array);
+        let o = placement.translation;
+        // The frame's twist, then the rate of a height as an affine function of the point.
+        let twist = subspace
+            .iter()
+            .zip(qd)
+            .fold(Motion::zero(), |v, (s, x)| v.add(s.scale(*x)));
+        let (wx, wy) = (twist.ang.x, twist.ang.y);
+        let rate_row = r2.scale(wx) - r1.scale(wy);
+        let rate_0 = twist.lin.z + wx * o.y - wy * o.x;
+        // W = Σ μ_i and Σ μ_i p_i, μ_i = k_i (z_i − z0_i) + c_i ż_i.
+        let (elastic, elastic_moment) = self.stiffness.weigh(r3, o.z);
+        let (damping, damping_moment) = self.damping.weigh(rate_row, rate_0);
+        let total = elastic - self.free.0 + damping;
+        let moment = elastic_moment - self.free.1 + damping_moment;
+        // P = Σ μ_i p_i (world), its horizontal components.
+        let px = r1.dot(moment) + total * o.x;
+        let py = r2.dot(moment) + total * o.y;
+        for (fj, s) in f[..m].iter_mut().zip(subspace) {
+            *fj -= s.ang.x * py - s.ang.y * px + s.lin.z * total;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The default machine runs on the closed forms: its four supports (all on the
+    /// undercarriage) form one group and its three cylinders are hinges (each spans one joint),
+    /// so nothing is left for the one-by-one evaluation.
+    #[test]
+    fn bth600_compiles_to_one_support_group_and_three_hinges() {
+        let ex = crate::excavator::Excavator::bth600();
+        let mut plan = ForcePlan::default();
+        for (i, e) in ex.system().elements().iter().enumerate() {
+            plan.add(ex.chain(), i, e);
+        }
+        assert_eq!(plan.supports.len(), 1);
+        // The paper's Σk = 6.0e7 N/m (its B₁₁), to the rounding of the derived stiffnesses.
+        assert!((plan.supports[0].stiffness.sum / 6.0e7 - 1.0).abs() < 1e-12);
+        let coordinates: Vec<usize> = plan.hinges.iter().map(|h| h.coordinate).collect();
+        assert_eq!(coordinates, [3, 4, 5]);
+        assert!(plan.others.is_empty());
+    }
+}
