@@ -102,26 +102,6 @@ fn check(
     Ok(())
 }
 
-fn state() -> impl Strategy<Value = ([f64; 6], [f64; 6])> {
-    (
-        prop::array::uniform6(-1.0f64..1.0),
-        prop::array::uniform6(-1.0f64..1.0),
-    )
-        .prop_map(|(u, v)| {
-            (
-                [
-                    0.1 * u[0],
-                    0.2 * u[1],
-                    0.2 * u[2],
-                    0.6 + 0.5 * u[3],
-                    -1.4 + 0.5 * u[4],
-                    1.0 + 0.5 * u[5],
-                ],
-                v,
-            )
-        })
-}
-
 /// The coordinates a distance between `a` and `b` depends on: those of the frames after the
 /// shallower one (all, for a ground point) up to the deeper one.
 fn between(chain: &SerialChain, a: Attachment, b: Attachment) -> Vec<usize> {
@@ -143,7 +123,7 @@ proptest! {
         k in 1e3f64..1e6,
         l0 in 0.0f64..3.0,
         c in 0.0f64..1e4,
-        (q, qd) in state(),
+        (q, qd) in common::state(),
     ) {
         let chain = common::excavator_chain();
         let l = common::pin_distance(&chain, a, b, &q);
@@ -162,7 +142,7 @@ proptest! {
         a in common::attachment(),
         b in common::attachment(),
         c in 0.0f64..1e4,
-        (q, qd) in state(),
+        (q, qd) in common::state(),
     ) {
         let chain = common::excavator_chain();
         prop_assume!(common::pin_distance(&chain, a, b, &q) > 1e-2);
@@ -184,7 +164,7 @@ proptest! {
         k in 1e3f64..1e6,
         z0 in -1.0f64..1.0,
         c in 0.0f64..1e4,
-        (q, qd) in state(),
+        (q, qd) in common::state(),
     ) {
         let chain = common::excavator_chain();
         let at = Attachment::on_frame(frame, Vec3::from_array(p));

@@ -77,24 +77,6 @@ fn check_against_one_by_one<C: MultibodyChain>(
     Ok(())
 }
 
-fn state() -> impl Strategy<Value = ([f64; 6], [f64; 6])> {
-    (
-        prop::array::uniform6(-1.0f64..1.0),
-        prop::array::uniform6(-1.0f64..1.0),
-    )
-        .prop_map(|(u, v)| {
-            let q = [
-                0.1 * u[0],
-                0.2 * u[1],
-                0.2 * u[2],
-                0.6 + 0.5 * u[3],
-                -1.4 + 0.5 * u[4],
-                1.0 + 0.5 * u[5],
-            ];
-            (q, v)
-        })
-}
-
 /// A random point within ±2 m on one of the excavator chain's 7 frames.
 fn point_on_frame() -> impl Strategy<Value = (usize, Vec3)> {
     (0usize..7, prop::array::uniform3(-2.0f64..2.0)).prop_map(|(f, p)| (f, Vec3::from_array(p)))
@@ -144,7 +126,7 @@ proptest! {
             ((0usize..6, prop::array::uniform3(-2.0f64..2.0)), prop::array::uniform3(-2.0f64..2.0),
              0.0f64..1e4),
             0..4),
-        (q, qd) in state(),
+        (q, qd) in common::state(),
     ) {
         let chain = common::excavator_chain();
         let mut sys = common::excavator_system();

@@ -128,7 +128,8 @@ impl ForcePlan {
     ///
     /// # Errors
     /// As [`Element::add_forces`]: if any element fails, the first failing one in insertion
-    /// order (the elements are then evaluated one by one to find it, on the cold path).
+    /// order (the elements are then evaluated one by one to find it, on the cold path; `f` is
+    /// then left undefined).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(crate) fn add_forces<C: MultibodyChain + ?Sized>(
@@ -160,33 +161,27 @@ impl ForcePlan {
                 }
             }
         }
-        match result {
-            Ok(()) => Ok(()),
-            Err(e) => Err(first_error(elements, chain, ws, t, q, qd, sc, f, e)),
-        }
+        result.map_err(|found| {
+            first_error(elements, found, |e| {
+                e.add_forces(chain, ws, t, q, qd, sc, f)
+            })
+        })
     }
 }
 
-/// The error of the first element in insertion order that fails on its own, `found` if none
-/// does (a length on a stroke limit to rounding, which the two forms can round apart). Cold
-/// path; `f` is left undefined.
+/// The error of the first of `elements` (in insertion order) that fails on its own under
+/// `evaluate`, `found` if none does (a length on a stroke limit to rounding, which the two
+/// forms can round apart). Cold path.
 #[cold]
 #[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn first_error<C: MultibodyChain + ?Sized>(
+fn first_error(
     elements: &[Element],
-    chain: &C,
-    ws: &Workspace,
-    t: f64,
-    q: &[f64],
-    qd: &[f64],
-    sc: &mut ElementScratch,
-    f: &mut [f64],
     found: crate::Error,
+    mut evaluate: impl FnMut(&Element) -> Result<()>,
 ) -> crate::Error {
     elements
         .iter()
-        .find_map(|e| e.add_forces(chain, ws, t, q, qd, sc, f).err())
+        .find_map(|e| evaluate(e).err())
         .unwrap_or(found)
 }
 

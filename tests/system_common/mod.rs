@@ -173,3 +173,23 @@ pub fn long_stroke_cylinder() -> CylinderSpec {
         bulk_modulus: 1.4e9,
     }
 }
+
+/// A random state near [`POSE`]: small base motions, the joints within ±0.5 rad of the pose,
+/// velocities within ±1.
+pub fn state() -> impl Strategy<Value = ([f64; 6], [f64; 6])> {
+    (
+        prop::array::uniform6(-1.0f64..1.0),
+        prop::array::uniform6(-1.0f64..1.0),
+    )
+        .prop_map(|(u, v)| {
+            let q = [
+                0.1 * u[0],
+                0.2 * u[1],
+                0.2 * u[2],
+                POSE[3] + 0.5 * u[3],
+                POSE[4] + 0.5 * u[4],
+                POSE[5] + 0.5 * u[5],
+            ];
+            (q, v)
+        })
+}
