@@ -161,7 +161,7 @@ impl SerialChainBuilder {
     /// # Errors
     /// [`Error::InvalidParameter`] naming the field (`frames[i].…`, `gravity`) when a number is
     /// not finite, a rotation is not orthonormal (tolerance 1e-9), a joint axis is not a unit
-    /// vector (tolerance 1e-9), a body is unphysical ([`RigidBody::validate`]), or two frames share
+    /// vector (tolerance 1e-9; a joint axis within it is normalized), a body is unphysical ([`RigidBody::validate`]), or two frames share
     /// a name; [`Error::DimensionMismatch`] for a chain with no frames.
     pub fn build(self) -> Result<SerialChain> {
         if self.frames.is_empty() {
@@ -180,7 +180,9 @@ impl SerialChainBuilder {
                 ));
             }
         }
-        for (i, f) in self.frames.iter().enumerate() {
+        let mut frames = self.frames;
+        for i in 0..frames.len() {
+            let f = &frames[i];
             validate_transform(&format!("frames[{i}].parent_t_joint"), &f.parent_t_joint)?;
             if f.joint.kind != JointKind::Fixed {
                 let n = f.joint.axis.norm();
@@ -191,18 +193,23 @@ impl SerialChainBuilder {
                         "joint axis must be a unit vector",
                     ));
                 }
+                // Unit to rounding (a coordinate axis stays bit for bit what it was): the
+                // rotation I + sin q E + (1 − cos q) E² is orthonormal, and its derivative is
+                // the joint's motion subspace, only for a unit axis.
+                frames[i].joint.axis = f.joint.axis.scale(1.0 / n);
             }
+            let f = &frames[i];
             f.body.validate(&format!("frames[{i}].body"))?;
-            if self.frames[..i].iter().any(|g| g.name == f.name) {
+            if frames[..i].iter().any(|g| g.name == f.name) {
                 return Err(Error::UnknownName {
                     what: "frame name (duplicate)",
                     name: f.name.clone(),
                 });
             }
         }
-        let mut coordinate = Vec::with_capacity(self.frames.len());
+        let mut coordinate = Vec::with_capacity(frames.len());
         let mut frame_of_coordinate = Vec::new();
-        for (i, f) in self.frames.iter().enumerate() {
+        for (i, f) in frames.iter().enumerate() {
             if f.joint.is_moving() {
                 coordinate.push(Some(frame_of_coordinate.len()));
                 frame_of_coordinate.push(i);
@@ -212,7 +219,7 @@ impl SerialChainBuilder {
         }
         let mut chain = SerialChain {
             dof: frame_of_coordinate.len(),
-            frames: self.frames,
+            frames,
             gravity: self.gravity,
             coordinate,
             frame_of_coordinate,
@@ -337,5 +344,29 @@ mod tests {
             .gravity(Vec3::new(0.0, f64::INFINITY, 0.0))
             .build();
         assert!(g.unwrap_err().to_string().contains("gravity[1]"));
+    }
+
+    /// An axis accepted as unit (within 1e-9) is stored normalized to rounding; a coordinate
+    /// axis is kept bit for bit.
+    #[test]
+    fn nearly_unit_axes_are_normalized() {
+        let skew = Vec3::new(0.0, 0.6, 0.8).scale(1.0 + 9e-10);
+        let c = pendulum()
+            .frame(
+                "b",
+                Transform::identity(),
+                Joint::prismatic(skew),
+                RigidBody::massless(),
+            )
+            .build()
+            .unwrap();
+        assert_eq!(c.joint(0).axis, Vec3::unit_y());
+        let n = c.joint(1).axis.norm();
+        assert!(
+            (n - 1.0).abs() <= 2.0 * f64::EPSILON,
+            "|axis| − 1 = {:e}",
+            n - 1.0
+        );
+        assert!((skew.norm() - 1.0).abs() > 8e-10);
     }
 }
