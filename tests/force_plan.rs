@@ -82,10 +82,12 @@ fn point_on_frame() -> impl Strategy<Value = (usize, Vec3)> {
     (0usize..7, prop::array::uniform3(-2.0f64..2.0)).prop_map(|(f, p)| (f, Vec3::from_array(p)))
 }
 
-/// Two revolute joints about a general unit axis, with rotated offsets and a body on each.
+/// Two revolute joints about general axes, with rotated offsets and a body on each. The first
+/// axis is unit only to 9e-10, which the builder accepts and normalizes (without that, the
+/// rotation would not be orthonormal and the two forms would differ by about 1e-9).
 fn skew_hinge_chain() -> SerialChain {
     let body = RigidBody::point_mass(10.0, Vec3::new(0.3, 0.1, -0.2));
-    let axis = Vec3::new(1.0, 2.0, 2.0).scale(1.0 / 3.0);
+    let axis = Vec3::new(1.0, 2.0, 2.0).scale((1.0 + 9e-10) / 3.0);
     SerialChain::builder()
         .frame(
             "base",
@@ -266,5 +268,128 @@ fn plan_errors_are_the_first_failing_elements() {
     assert!(
         matches!(&e, Error::InvalidParameter { name, .. } if name == "hinge_tie.length"),
         "{e}"
+    );
+}
+
+/// A fixed frame at `origin`, then a revolute z joint 1 m along its x axis.
+fn offset_hinge_chain(origin: Vec3) -> SerialChain {
+    let body = RigidBody::point_mass(10.0, Vec3::new(0.3, 0.1, -0.2));
+    SerialChain::builder()
+        .frame(
+            "base",
+            Transform::from_translation(origin),
+            Joint::fixed(),
+            body,
+        )
+        .frame(
+            "arm",
+            Transform::from_translation(Vec3::new(1.0, 0.0, 0.0)),
+            Joint::revolute(Vec3::unit_z()),
+            body,
+        )
+        .build()
+        .unwrap()
+}
+
+/// The outcome of the system's right-hand-side forces and of the elements one by one.
+fn both_ways(
+    sys: &MechanicalSystem<SerialChain>,
+    q: &[f64],
+    qd: &[f64],
+) -> (Result<Vec<f64>, Error>, Result<Vec<f64>, Error>) {
+    let n = sys.dof();
+    let mut f = vec![0.0; n];
+    let plan = sys
+        .element_forces_into(&mut sys.workspace(), 0.0, q, qd, &mut f)
+        .map(|()| f);
+    let mut ws = Workspace::new(sys.chain());
+    forward_kinematics(sys.chain(), &mut ws, q).unwrap();
+    let mut sc = ElementScratch::new(n);
+    let mut g = vec![0.0; n];
+    let elements = sys
+        .elements()
+        .iter()
+        .try_for_each(|e| e.add_forces(sys.chain(), &ws, 0.0, q, qd, &mut sc, &mut g))
+        .map(|()| g);
+    (plan, elements)
+}
+
+/// Near an element's error condition the plan hands over to the elements one by one, so the
+/// outcome is theirs exactly: the same error, or bit-identical forces. Coinciding points are
+/// judged on world positions; the closed form works in the near frame, whose coordinates can
+/// be much larger or smaller than the world's (here 1e5 m apart), so each direction is tried.
+/// A cylinder's length a rounding error from a stroke limit is tried over a sweep of poses.
+#[test]
+fn near_an_error_condition_the_outcome_is_the_elements() {
+    let same = |(plan, elements): (Result<Vec<f64>, Error>, Result<Vec<f64>, Error>),
+                what: &str| {
+        match (&plan, &elements) {
+            (Ok(f), Ok(g)) => assert_eq!(f, g, "{what}: forces differ"),
+            (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{what}"),
+            _ => panic!("{what}: plan {plan:?}, elements one by one {elements:?}"),
+        }
+        plan.is_ok()
+    };
+    let tie = |chain: &SerialChain, a: Vec3, b: Vec3| {
+        let spring = PointSpring::new(
+            "tie",
+            Attachment::on_frame(0, a),
+            Attachment::on_frame(1, b),
+            1e4,
+            0.5,
+        )
+        .unwrap();
+        MechanicalSystem::new(chain.clone())
+            .with_element(spring)
+            .unwrap()
+    };
+    // Far from the world origin the world positions round to 1e-11 m: a 1e-8 m tie is an
+    // error one by one (threshold 1e-12 of the positions' size, 1.4e-7 m here).
+    let far = offset_hinge_chain(Vec3::new(1e5, 0.0, 0.0));
+    let sys = tie(&far, Vec3::new(1.0, 0.5, 0.0), Vec3::new(1e-8, 0.5, 0.0));
+    assert!(!same(
+        both_ways(&sys, &[0.0], &[0.1]),
+        "far from the origin"
+    ));
+    // Near the world origin, with the near frame's origin 1e5 m away: evaluated one by one.
+    let near = offset_hinge_chain(Vec3::new(-1e5, 0.0, 0.0));
+    let sys = tie(
+        &near,
+        Vec3::new(1e5 + 1.0, 0.0, 0.0),
+        Vec3::new(1e5 + 1e-8, 0.0, 0.0),
+    );
+    assert!(same(both_ways(&sys, &[0.0], &[0.1]), "near the origin"));
+    // Stroke limits one ulp either side of the length one by one, over a sweep of poses.
+    let chain = offset_hinge_chain(Vec3::new(3e3, 0.0, 0.0));
+    let (a, b) = (
+        Attachment::on_frame(0, Vec3::new(0.2, 0.7, 0.1)),
+        Attachment::on_frame(1, Vec3::new(1.3, -0.2, 0.0)),
+    );
+    let (mut ok, mut rejected) = (0, 0);
+    for i in 0..200 {
+        let q = [-1.0 + 0.01 * i as f64];
+        let l = common::pin_distance(&chain, a, b, &q);
+        for retracted in [l.next_down(), l, l.next_up()] {
+            let mut spec = common::long_stroke_cylinder();
+            spec.retracted_length = retracted;
+            spec.stroke = 1.0;
+            let cyl = HydraulicCylinder::new("c", spec, a, b, retracted + 0.5)
+                .unwrap()
+                .with_damping(1e3)
+                .unwrap();
+            let sys = MechanicalSystem::new(chain.clone())
+                .with_element(cyl)
+                .unwrap();
+            if same(both_ways(&sys, &q, &[0.3]), &format!("q = {q:?}")) {
+                ok += 1;
+            } else {
+                rejected += 1;
+            }
+        }
+    }
+    // Every pose has a rejected and an accepted limit (the one-by-one length is in or out).
+    assert!(
+        ok >= 200 && rejected >= 200,
+        "{ok} accepted, {rejected} rejected"
     );
 }

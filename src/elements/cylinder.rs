@@ -308,7 +308,7 @@ impl HydraulicCylinder {
     /// The error of a pin distance `l` outside the stroke (cold path).
     #[cold]
     #[inline(never)]
-    pub(crate) fn out_of_stroke(&self, l: f64) -> Error {
+    fn out_of_stroke(&self, l: f64) -> Error {
         Error::Unreachable {
             element: self.name.clone(),
             length: l,

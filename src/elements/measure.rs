@@ -101,8 +101,8 @@ fn projected_row(
 
 /// Whether two points whose squared distance is `l2` coincide to rounding: $l \le 10^{-12}$
 /// of their size, with `size2` $= 1 + \lvert p_a\rvert^2 + \lvert p_b\rvert^2$ (m², the
-/// positions from any origin near the points), compared in squares (no square roots). NaN
-/// counts as coinciding.
+/// world positions, whose rounding the distance carries), compared in squares (no square
+/// roots). NaN counts as coinciding.
 #[inline(always)]
 pub(crate) fn coincide(l2: f64, size2: f64) -> bool {
     l2.is_nan() || l2 <= 1e-24 * size2
@@ -111,7 +111,7 @@ pub(crate) fn coincide(l2: f64, size2: f64) -> bool {
 /// The error of two coinciding attachment points (cold path: the name is formatted only here).
 #[cold]
 #[inline(never)]
-pub(crate) fn coinciding(name: &str, l: f64) -> Error {
+fn coinciding(name: &str, l: f64) -> Error {
     Error::invalid(
         format!("{name}.length"),
         l,

@@ -29,7 +29,11 @@
 //! [`forward_kinematics`](crate::kinematics::forward_kinematics) at `q` already done on `ws`,
 //! write into [`ElementScratch`] and *accumulate* into caller buffers (matrices column-major
 //! `dof × dof`), allocating nothing. Most users go through
-//! [`MechanicalSystem`](crate::system::MechanicalSystem).
+//! [`MechanicalSystem`](crate::system::MechanicalSystem), whose equations of motion evaluate
+//! two kinds of element in closed forms compiled when they are added (`elements/plan.rs`): a
+//! distance across one revolute joint from the joint's angle alone (the law of cosines), and
+//! the supports of one frame through their stiffness, damping and preload moments. Their
+//! forces equal those of [`Element::add_forces`] to rounding (tested).
 
 mod attachment;
 mod cylinder;

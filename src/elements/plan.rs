@@ -28,8 +28,14 @@
 //! placement. (For a unit axis $\lvert d\rvert^2 = \alpha + \beta\cos q_k + \gamma \sin q_k$,
 //! the law of cosines by which the excavator literature writes its cylinder lengths.) The
 //! force acts on coordinate $k$ alone: $f_k \mathrel{-}= (k_e (l - l_0) + c_e \dot l)\,
-//! \partial l / \partial q_k$. A cylinder's stroke and the coincidence of the points are
-//! checked as in [`Element::add_forces`], with the same errors.
+//! \partial l / \partial q_k$.
+//!
+//! **Errors and edge cases are the elements'.** [`Element::add_forces`] rejects a cylinder out
+//! of its stroke and two coinciding points, judged on world positions. Whenever a closed form
+//! comes near either condition (thresholds widened to cover the world test, see
+//! `HingeDistance::add_forces`) or an element evaluated on its own fails, the plan evaluates
+//! all elements one by one instead, on the cold path: the result is then exactly theirs, the
+//! forces or the first failing element's error in insertion order.
 //!
 //! **The supports of one frame.** A support's height $z_i = r_3 \cdot p_i + o_z$ and its rate
 //! $\dot z_i$ are affine in its point $p_i$ (frame coordinates; $r_3$ the third row of the
@@ -62,7 +68,7 @@
 //! Each height is the difference of a position and a free height of the order of the
 //! frame's size, in both forms, so both carry the same absolute rounding.
 
-use super::measure::{coincide, coinciding, Measured, SpringLaw};
+use super::measure::{coincide, Measured, SpringLaw};
 use super::{Attachment, Element, ElementScratch};
 use crate::chain::{segments_of_frames, JointKind, MultibodyChain};
 use crate::error::Result;
@@ -109,11 +115,12 @@ impl ForcePlan {
                 return;
             }
             Element::PointSpring(e) => {
-                HingeDistance::compile(chain, index, e.a(), e.b(), *e.law(), None)
+                let free = [f64::NEG_INFINITY, f64::INFINITY];
+                HingeDistance::compile(chain, e.a(), e.b(), *e.law(), free)
             }
             Element::Cylinder(e) => {
-                let stroke = Some([e.spec().min_length(), e.spec().max_length()]);
-                HingeDistance::compile(chain, index, e.a(), e.b(), *e.law(), stroke)
+                let stroke = [e.spec().min_length(), e.spec().max_length()];
+                HingeDistance::compile(chain, e.a(), e.b(), *e.law(), stroke)
             }
             Element::JointSpring(_) | Element::PointForce(_) => None,
         };
@@ -123,16 +130,19 @@ impl ForcePlan {
         }
     }
 
-    /// `f += D − ∂V_el/∂q − C q̇` of all `elements` (those the plan was compiled from) at the
+    /// `f = D − ∂V_el/∂q − C q̇` of all `elements` (those the plan was compiled from) at the
     /// kinematics in `ws` (placements, motion subspaces and joint sines and cosines at `q`).
     ///
+    /// If a closed form comes near an element's error condition (see
+    /// [`HingeDistance::add_forces`]) or an element evaluated on its own fails, the elements
+    /// are evaluated one by one instead (cold path), so the result is then exactly that of
+    /// [`Element::add_forces`]: the forces, or the first failing element's error.
+    ///
     /// # Errors
-    /// As [`Element::add_forces`]: if any element fails, the first failing one in insertion
-    /// order (the elements are then evaluated one by one to find it, on the cold path; `f` is
-    /// then left undefined).
+    /// As [`Element::add_forces`], for the first failing element in insertion order.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub(crate) fn add_forces<C: MultibodyChain + ?Sized>(
+    pub(crate) fn forces_into<C: MultibodyChain + ?Sized>(
         &self,
         elements: &[Element],
         chain: &C,
@@ -143,65 +153,53 @@ impl ForcePlan {
         sc: &mut ElementScratch,
         f: &mut [f64],
     ) -> Result<()> {
+        f.fill(0.0);
         for g in &self.supports {
             g.add_forces(ws, qd, f);
         }
-        let mut result = Ok(());
-        for h in &self.hinges {
-            result = h.add_forces(elements, ws, qd, f);
-            if result.is_err() {
-                break;
-            }
+        let clear = self.hinges.iter().all(|h| h.add_forces(ws, qd, f))
+            && self
+                .others
+                .iter()
+                .all(|&i| elements[i].add_forces(chain, ws, t, q, qd, sc, f).is_ok());
+        if clear {
+            Ok(())
+        } else {
+            one_by_one(elements, f, |e, f| e.add_forces(chain, ws, t, q, qd, sc, f))
         }
-        if result.is_ok() {
-            for &i in &self.others {
-                result = elements[i].add_forces(chain, ws, t, q, qd, sc, f);
-                if result.is_err() {
-                    break;
-                }
-            }
-        }
-        result.map_err(|found| {
-            first_error(elements, found, |e| {
-                e.add_forces(chain, ws, t, q, qd, sc, f)
-            })
-        })
     }
 }
 
-/// The error of the first of `elements` (in insertion order) that fails on its own under
-/// `evaluate`, `found` if none does (a length on a stroke limit to rounding, which the two
-/// forms can round apart). Cold path.
+/// `f` = the sum of `evaluate(e, f)` (which adds element `e`'s forces) over `elements` in
+/// insertion order, stopping at the first error. Cold path.
 #[cold]
 #[inline(never)]
-fn first_error(
+fn one_by_one(
     elements: &[Element],
-    found: crate::Error,
-    mut evaluate: impl FnMut(&Element) -> Result<()>,
-) -> crate::Error {
-    elements
-        .iter()
-        .find_map(|e| evaluate(e).err())
-        .unwrap_or(found)
+    f: &mut [f64],
+    mut evaluate: impl FnMut(&Element, &mut [f64]) -> Result<()>,
+) -> Result<()> {
+    f.fill(0.0);
+    elements.iter().try_for_each(|e| evaluate(e, f))
 }
 
 /// A distance element whose two points are one revolute coordinate apart:
 /// $d = w + c\,u + s\,v$ in the shallower point's frame.
 #[derive(Debug, Clone)]
 struct HingeDistance {
-    /// The element's index (for its errors).
-    element: usize,
     coordinate: usize,
     w: Vec3,
     u: Vec3,
     v: Vec3,
-    /// $1 + \lvert a\rvert^2 + (\lvert w + a\rvert + \lvert u\rvert + \lvert v\rvert)^2$: the
-    /// squared size of the two points (the deeper one is at most $\lvert w + a\rvert +
-    /// \lvert u\rvert + \lvert v\rvert$ from the origin) for the coincidence test.
-    size2: f64,
+    /// The frame of the shallower point (`None`: the ground, the world frame).
+    near_frame: Option<usize>,
+    /// $M^2$, $M = \max(\lvert a\rvert, \lvert w + a\rvert + \lvert u\rvert + \lvert v\rvert)$:
+    /// both points lie within $M$ of the near frame's origin.
+    reach2: f64,
     law: SpringLaw,
-    /// The cylinder's stroke $\lbrack l_{\min}, l_{\max}\rbrack$, if any.
-    stroke: Option<[f64; 2]>,
+    /// The cylinder's stroke $\lbrack l_{\min}, l_{\max}\rbrack$; $\lbrack -\infty, \infty\rbrack$
+    /// for a spring.
+    stroke: [f64; 2],
 }
 
 impl HingeDistance {
@@ -209,11 +207,10 @@ impl HingeDistance {
     /// their frames.
     fn compile<C: MultibodyChain + ?Sized>(
         chain: &C,
-        element: usize,
         a: Attachment,
         b: Attachment,
         law: SpringLaw,
-        stroke: Option<[f64; 2]>,
+        stroke: [f64; 2],
     ) -> Option<Self> {
         let segment = segments_of_frames(chain);
         let seg = |at: &Attachment| at.frame.and_then(|f| segment[f]);
@@ -247,39 +244,50 @@ impl HingeDistance {
         let p = |x: Vec3| pre.transform_vector(x);
         let w = pre.transform_point(b + ee_b) - near.point;
         let (u, v) = (-p(ee_b), p(exb));
-        let far_max = (w + near.point).norm() + u.norm() + v.norm();
+        let reach = near
+            .point
+            .norm()
+            .max((w + near.point).norm() + u.norm() + v.norm());
         Some(HingeDistance {
-            element,
             coordinate,
             w,
             u,
             v,
-            size2: 1.0 + near.point.norm_squared() + far_max * far_max,
+            near_frame: near.frame,
+            reach2: reach * reach,
             law,
             stroke,
         })
     }
 
+    /// Adds the force to `f[k]` and returns `true`, or returns `false` (leaving `f` to be
+    /// recomputed) if the length is near one of the element's error conditions: two
+    /// coinciding points or a stroke limit, as [`Element::add_forces`] decides them from world
+    /// positions. Both thresholds are widened so that any state the element could reject is
+    /// caught: with $o$ the near frame's world origin, the world positions are within
+    /// $\lvert o\rvert + M$ of the world origin, so the element's squared size
+    /// $1 + \lvert p_a\rvert^2 + \lvert p_b\rvert^2$ is at most $2 R$ with
+    /// $R = 1 + 2\lvert o\rvert^2 + 2M^2$ (and $\lvert o\rvert + M \le R$); the test here
+    /// uses $4 R$, and a margin of $10^{-13} R$ on the stroke limits (some 450 ε of the
+    /// positions' size, far above the two forms' rounding difference).
     #[inline(always)]
-    fn add_forces(
-        &self,
-        elements: &[Element],
-        ws: &Workspace,
-        qd: &[f64],
-        f: &mut [f64],
-    ) -> Result<()> {
+    fn add_forces(&self, ws: &Workspace, qd: &[f64], f: &mut [f64]) -> bool {
         let k = self.coordinate;
         let (s, c) = ws.sin_cos[k];
         let d = self.w + self.u.scale(c) + self.v.scale(s);
         let l2 = d.norm_squared();
-        if coincide(l2, self.size2) {
-            return Err(coinciding(elements[self.element].name(), l2.sqrt()));
+        let o2 = self
+            .near_frame
+            .map_or(0.0, |i| ws.world_t_frame[i].translation.norm_squared());
+        let size = 1.0 + 2.0 * (o2 + self.reach2);
+        if coincide(l2, 4.0 * size) {
+            return false;
         }
         let l = l2.sqrt();
-        if let Some([lo, hi]) = self.stroke {
-            if !(l >= lo && l <= hi) {
-                return Err(out_of_stroke(&elements[self.element], l));
-            }
+        let margin = 1e-13 * size;
+        let [lo, hi] = self.stroke;
+        if !(l >= lo + margin && l <= hi - margin) {
+            return false;
         }
         let grad = d.dot(self.v.scale(c) - self.u.scale(s)) / l;
         let mag = self.law.magnitude(Measured {
@@ -287,17 +295,7 @@ impl HingeDistance {
             rate: grad * qd[k],
         });
         f[k] -= mag * grad;
-        Ok(())
-    }
-}
-
-/// The out-of-stroke error of `element` (a cylinder) at length `l` (cold path).
-#[cold]
-#[inline(never)]
-fn out_of_stroke(element: &Element, l: f64) -> crate::Error {
-    match element {
-        Element::Cylinder(e) => e.out_of_stroke(l),
-        _ => unreachable!("only cylinders have a stroke"),
+        true
     }
 }
 

@@ -15,8 +15,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         q: &[f64],
         qd: &[f64],
     ) -> Result<()> {
-        ws.force.fill(0.0);
-        self.plan.add_forces(
+        self.plan.forces_into(
             &self.elements,
             &self.chain,
             &ws.dynamics,
