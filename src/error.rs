@@ -199,7 +199,13 @@ impl Error {
 #[inline]
 #[allow(clippy::eq_op)] // `x − x` is the point: it is NaN exactly for NaN and ±∞
 fn all_finite(values: &[f64]) -> bool {
-    values.iter().fold(0u64, |bits, x| bits | (x - x).to_bits()) == 0
+    let bits = |values: &[f64]| values.iter().fold(0u64, |bits, x| bits | (x - x).to_bits());
+    // The excavator's six coordinates in one unrolled block (a loop of unknown length spends
+    // more on its control and its remainder than on the six tests).
+    match <&[f64; 6]>::try_from(values) {
+        Ok(six) => bits(six) == 0,
+        Err(_) => bits(values) == 0,
+    }
 }
 
 /// Checks that `values.len() == expected` and that every value is finite.
