@@ -2,7 +2,7 @@
 
 use super::{Joint, JointKind, MultibodyChain, RigidBody, Segment};
 use crate::error::{Error, Result};
-use crate::spatial::{Transform, Vec3};
+use crate::spatial::{Mat3, Transform, Vec3};
 
 #[derive(Debug, Clone, PartialEq)]
 struct Frame {
@@ -160,7 +160,8 @@ impl SerialChainBuilder {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming the field (`frames[i].…`, `gravity`) when a number is
-    /// not finite, a rotation is not orthonormal (tolerance 1e-9), a joint axis is not a unit
+    /// not finite, a rotation is not orthonormal (tolerance 1e-9; a rotation within it but not
+    /// orthonormal to rounding is replaced by the nearest rotation), a joint axis is not a unit
     /// vector (tolerance 1e-9; a joint axis within it is normalized), a body is unphysical ([`RigidBody::validate`]), or two frames share
     /// a name; [`Error::DimensionMismatch`] for a chain with no frames.
     pub fn build(self) -> Result<SerialChain> {
@@ -183,7 +184,17 @@ impl SerialChainBuilder {
         let mut frames = self.frames;
         for i in 0..frames.len() {
             let f = &frames[i];
-            validate_transform(&format!("frames[{i}].parent_t_joint"), &f.parent_t_joint)?;
+            let defect =
+                validate_transform(&format!("frames[{i}].parent_t_joint"), &f.parent_t_joint)?;
+            if defect > 8.0 * f64::EPSILON {
+                // Accepted, but not orthonormal to rounding: the placements would not be rigid
+                // motions (lengths off by the defect). A rotation orthonormal to rounding (every
+                // identity, every rotation built from one angle) is kept bit for bit.
+                let r = nearest_rotation(&f.parent_t_joint.rotation);
+                frames[i].parent_t_joint.rotation = r;
+                frames[i].offset_is_translation = r.is_identity_bits();
+            }
+            let f = &frames[i];
             if f.joint.kind != JointKind::Fixed {
                 let n = f.joint.axis.norm();
                 if !n.is_finite() || (n - 1.0).abs() > 1e-9 {
@@ -230,7 +241,9 @@ impl SerialChainBuilder {
     }
 }
 
-fn validate_transform(name: &str, t: &Transform) -> Result<()> {
+/// Checks `t` (finite, a proper rotation within 1e-9) and returns the rotation's largest
+/// orthonormality defect $\max \lvert (R^\mathsf{T}R - I)_{ij}\rvert$.
+fn validate_transform(name: &str, t: &Transform) -> Result<f64> {
     for (i, row) in t.rotation.m.iter().enumerate() {
         for (j, v) in row.iter().enumerate() {
             if !v.is_finite() {
@@ -267,7 +280,15 @@ fn validate_transform(name: &str, t: &Transform) -> Result<()> {
             "rotation must be orthonormal with determinant +1",
         ));
     }
-    Ok(())
+    Ok(worst)
+}
+
+/// The rotation nearest to `r`, a proper rotation to within 1e-9: one Newton–Schulz step of the
+/// polar decomposition, $R (3I - R^\mathsf{T}R)/2$, which squares the defect (1e-9 → 1e-18,
+/// below rounding).
+fn nearest_rotation(r: &Mat3) -> Mat3 {
+    let rtr = r.transpose().mul_mat(r);
+    r.mul_mat(&(Mat3::identity().scale(3.0) - rtr)).scale(0.5)
 }
 
 #[cfg(test)]
@@ -368,5 +389,46 @@ mod tests {
             n - 1.0
         );
         assert!((skew.norm() - 1.0).abs() > 8e-10);
+    }
+
+    /// A rotation within the 1e-9 tolerance but off orthonormal by more than rounding is
+    /// replaced by the nearest rotation (orthonormal to a few ε); one orthonormal to rounding
+    /// is kept bit for bit.
+    #[test]
+    fn nearly_orthonormal_offsets_are_projected() {
+        use crate::spatial::{rot_x, rot_z};
+        let exact = rot_x(-0.7) * rot_z(1.1);
+        let off = rot_z(0.4).scale(1.0 + 4e-10);
+        let c = pendulum()
+            .frame(
+                "b",
+                Transform::from_rotation(exact),
+                Joint::fixed(),
+                RigidBody::massless(),
+            )
+            .frame(
+                "c",
+                Transform::from_rotation(off),
+                Joint::fixed(),
+                RigidBody::massless(),
+            )
+            .build()
+            .unwrap();
+        assert_eq!(c.parent_t_joint(1).rotation, exact);
+        let r = c.parent_t_joint(2).rotation;
+        let defect = |r: &Mat3| {
+            let rtr = r.transpose().mul_mat(r);
+            (0..3)
+                .flat_map(|i| (0..3).map(move |j| (i, j)))
+                .map(|(i, j)| (rtr.m[i][j] - if i == j { 1.0 } else { 0.0 }).abs())
+                .fold(0.0f64, f64::max)
+        };
+        assert!(defect(&off) > 7e-10);
+        assert!(defect(&r) <= 8.0 * f64::EPSILON, "{:e}", defect(&r));
+        // The nearest rotation of a uniformly scaled one is the rotation itself.
+        for (x, y) in r.m.iter().flatten().zip(rot_z(0.4).m.iter().flatten()) {
+            assert!((x - y).abs() <= 4.0 * f64::EPSILON, "{x} vs {y}");
+        }
+        assert!(!c.offset_is_translation(2));
     }
 }
