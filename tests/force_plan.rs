@@ -393,3 +393,124 @@ fn near_an_error_condition_the_outcome_is_the_elements() {
         "{ok} accepted, {rejected} rejected"
     );
 }
+
+/// A rotation accepted by the builder's 1e-9 tolerance but not orthonormal to rounding (the
+/// entries printed to 11–12 digits, say) is replaced by the nearest rotation, so the closed
+/// form in the near frame and the elements on world positions measure the same length. Here a
+/// cylinder's stroke ends 2.5e-12 of its length below the length one by one: both reject it.
+#[test]
+fn offsets_off_orthonormal_within_the_tolerance_give_the_elements_outcome() {
+    let body = RigidBody::point_mass(10.0, Vec3::new(0.3, 0.1, -0.2));
+    for scale in [1.0 + 5e-12, 1.0 + 4e-10] {
+        let chain = SerialChain::builder()
+            .frame(
+                "base",
+                Transform::new(rot_z(0.4).scale(scale), Vec3::new(0.5, -0.2, 0.1)),
+                Joint::revolute(Vec3::unit_z()),
+                body,
+            )
+            .frame(
+                "arm",
+                Transform::new(rot_x(0.3), Vec3::new(1.0, 0.0, 0.0)),
+                Joint::revolute(Vec3::unit_y()),
+                body,
+            )
+            .build()
+            .unwrap();
+        let (a, b) = (
+            Attachment::on_frame(0, Vec3::new(0.2, 0.7, 0.1)),
+            Attachment::on_frame(1, Vec3::new(1.3, -0.2, 0.0)),
+        );
+        for i in 0..50 {
+            let q = [0.3, -1.0 + 0.04 * i as f64];
+            let l = common::pin_distance(&chain, a, b, &q);
+            let mut spec = common::long_stroke_cylinder();
+            spec.retracted_length = 0.5 * l;
+            spec.stroke = 0.5 * l * (1.0 - 5e-12);
+            let cyl = HydraulicCylinder::new("c", spec, a, b, 0.9 * l).unwrap();
+            let sys = MechanicalSystem::new(chain.clone())
+                .with_element(cyl)
+                .unwrap();
+            let (plan, elements) = both_ways(&sys, &q, &[0.1, 0.2]);
+            assert!(
+                matches!(
+                    (&plan, &elements),
+                    (
+                        Err(Error::Unreachable { .. }),
+                        Err(Error::Unreachable { .. })
+                    )
+                ),
+                "scale {scale}, q {q:?}: plan {plan:?}, elements {elements:?}"
+            );
+        }
+    }
+}
+
+/// Fixed frames 1e6 m out and back between the near frame and the joint: the placements
+/// round at that size in both forms, which the widened thresholds must cover. Two points that
+/// coincide at the world position are rejected both ways.
+#[test]
+fn large_cancelling_offsets_give_the_elements_outcome() {
+    let body = RigidBody::point_mass(10.0, Vec3::new(0.3, 0.1, -0.2));
+    let big = 1e6;
+    let out = rot_z(0.3);
+    let back = out.transpose().mul_vec(Vec3::new(0.7 - big, 0.2, 0.1));
+    let chain = SerialChain::builder()
+        .frame(
+            "base",
+            Transform::identity(),
+            Joint::revolute(Vec3::unit_z()),
+            body,
+        )
+        .frame(
+            "out",
+            Transform::new(out, Vec3::new(big, 0.0, 0.0)),
+            Joint::fixed(),
+            body,
+        )
+        .frame(
+            "back",
+            Transform::new(out.transpose(), back),
+            Joint::fixed(),
+            body,
+        )
+        .frame(
+            "arm",
+            Transform::new(rot_x(0.2), Vec3::new(0.5, 0.0, 0.0)),
+            Joint::revolute(Vec3::unit_y()),
+            body,
+        )
+        .build()
+        .unwrap();
+    let b = Attachment::on_frame(3, Vec3::new(0.4, 0.3, -0.2));
+    for i in 0..50 {
+        let q = [-1.0 + 0.04 * i as f64, 0.4];
+        let mut ws = Workspace::new(&chain);
+        forward_kinematics(&chain, &mut ws, &q).unwrap();
+        let on_b = ws.world_t_frame(3).transform_point(b.point);
+        let a = Attachment::on_frame(0, ws.world_t_frame(0).inverse().transform_point(on_b));
+        let tie = PointSpring::new("tie", a, b, 1e4, 0.5).unwrap();
+        let sys = MechanicalSystem::new(chain.clone())
+            .with_element(tie)
+            .unwrap();
+        let (plan, elements) = both_ways(&sys, &q, &[0.0, 0.1]);
+        match (&plan, &elements) {
+            (Ok(f), Ok(g)) => assert_eq!(f, g, "q {q:?}"),
+            (Err(x), Err(y)) => assert_eq!(x.to_string(), y.to_string(), "q {q:?}"),
+            _ => panic!("q {q:?}: plan {plan:?}, elements {elements:?}"),
+        }
+    }
+}
+
+/// Support moments that overflow (k = 1e308) where the supports one by one do not: the plan
+/// hands over to the elements instead of returning NaN.
+#[test]
+fn overflowing_support_moments_give_the_elements_outcome() {
+    let chain = common::excavator_chain();
+    let s = SupportSpring::new("s", 2, Vec3::new(1.5, 1.0, 0.5), 1e308, 0.5).unwrap();
+    let sys = MechanicalSystem::new(chain).with_element(s).unwrap();
+    let (plan, elements) = both_ways(&sys, &[0.0; 6], &[0.0; 6]);
+    let (f, g) = (plan.unwrap(), elements.unwrap());
+    assert!(f.iter().all(|x| x.is_finite()), "{f:?}");
+    assert_eq!(f, g);
+}

@@ -32,10 +32,13 @@
 //!
 //! **Errors and edge cases are the elements'.** [`Element::add_forces`] rejects a cylinder out
 //! of its stroke and two coinciding points, judged on world positions. Whenever a closed form
-//! comes near either condition (thresholds widened to cover the world test, see
-//! `HingeDistance::add_forces`) or an element evaluated on its own fails, the plan evaluates
-//! all elements one by one instead, on the cold path: the result is then exactly theirs, the
-//! forces or the first failing element's error in insertion order.
+//! comes near either condition (thresholds widened by a bound on the two forms' rounding
+//! difference, see `HingeDistance::add_forces`), gives a force that is not finite, or an
+//! element evaluated on its own fails, the plan evaluates all elements one by one instead, on
+//! the cold path: the result is then exactly theirs, the forces or the first failing element's
+//! error in insertion order. The bound assumes placements that are rigid motions to rounding,
+//! which [`SerialChain`](crate::chain::SerialChain) ensures (it normalizes axes and projects
+//! offset rotations accepted within its 1e-9 tolerance).
 //!
 //! **The supports of one frame.** A support's height $z_i = r_3 \cdot p_i + o_z$ and its rate
 //! $\dot z_i$ are affine in its point $p_i$ (frame coordinates; $r_3$ the third row of the
@@ -154,10 +157,8 @@ impl ForcePlan {
         f: &mut [f64],
     ) -> Result<()> {
         f.fill(0.0);
-        for g in &self.supports {
-            g.add_forces(ws, qd, f);
-        }
-        let clear = self.hinges.iter().all(|h| h.add_forces(ws, qd, f))
+        let clear = self.supports.iter().all(|g| g.add_forces(ws, qd, f))
+            && self.hinges.iter().all(|h| h.add_forces(ws, qd, f))
             && self
                 .others
                 .iter()
@@ -193,9 +194,14 @@ struct HingeDistance {
     v: Vec3,
     /// The frame of the shallower point (`None`: the ground, the world frame).
     near_frame: Option<usize>,
-    /// $M^2$, $M = \max(\lvert a\rvert, \lvert w + a\rvert + \lvert u\rvert + \lvert v\rvert)$:
-    /// both points lie within $M$ of the near frame's origin.
-    reach2: f64,
+    /// $E = M + T$, m: $M = \max(\lvert a\rvert, \lvert w + a\rvert + \lvert u\rvert +
+    /// \lvert v\rvert)$ bounds both points' distance from the near frame's origin, $T$ is the
+    /// sum of the lengths of the fixed offsets from the near frame to the far one (the
+    /// intermediate origins the placements pass through).
+    extent: f64,
+    /// The stroke margin per metre of size, $64\,\varepsilon\,(D + 2)$ with $D$ the far
+    /// frame's index in the chain (about the compositions its placement has gone through).
+    margin_per_metre: f64,
     law: SpringLaw,
     /// The cylinder's stroke $\lbrack l_{\min}, l_{\max}\rbrack$; $\lbrack -\infty, \infty\rbrack$
     /// for a spring.
@@ -238,6 +244,9 @@ impl HingeDistance {
                 t.compose(chain.parent_t_joint(i))
             })
             .transform_point(far.point);
+        let offsets: f64 = (first..=far_frame)
+            .map(|i| chain.parent_t_joint(i).translation.norm())
+            .sum();
         let e = joint.axis;
         let exb = e.cross(b);
         let ee_b = e.cross(exb);
@@ -254,37 +263,40 @@ impl HingeDistance {
             u,
             v,
             near_frame: near.frame,
-            reach2: reach * reach,
+            extent: reach + offsets,
+            margin_per_metre: 64.0 * f64::EPSILON * (far_frame as f64 + 2.0),
             law,
             stroke,
         })
     }
 
     /// Adds the force to `f[k]` and returns `true`, or returns `false` (leaving `f` to be
-    /// recomputed) if the length is near one of the element's error conditions: two
-    /// coinciding points or a stroke limit, as [`Element::add_forces`] decides them from world
-    /// positions. Both thresholds are widened so that any state the element could reject is
-    /// caught: with $o$ the near frame's world origin, the world positions are within
-    /// $\lvert o\rvert + M$ of the world origin, so the element's squared size
-    /// $1 + \lvert p_a\rvert^2 + \lvert p_b\rvert^2$ is at most $2 R$ with
-    /// $R = 1 + 2\lvert o\rvert^2 + 2M^2$ (and $\lvert o\rvert + M \le R$); the test here
-    /// uses $4 R$, and a margin of $10^{-13} R$ on the stroke limits (some 450 ε of the
-    /// positions' size, far above the two forms' rounding difference).
+    /// recomputed) if the length is near one of the element's error conditions, as
+    /// [`Element::add_forces`] decides them from world positions: two coinciding points, a
+    /// stroke limit (or a force that is not finite).
+    ///
+    /// Both thresholds are widened to catch every state the element could reject. With $o$
+    /// the near frame's world origin, the points' world positions lie within
+    /// $S = 1 + \lvert o\rvert + E$ of the world origin, so the element's squared size
+    /// $1 + \lvert p_a\rvert^2 + \lvert p_b\rvert^2$ is below $2S^2$; the test here uses
+    /// $4S^2$. Each form rounds the length to a few ε of the magnitudes its placements pass
+    /// through (at most $S$) per composition, so the two lengths differ by far less than the
+    /// margin $64\,\varepsilon (D + 2) S$ kept from the stroke limits.
     #[inline(always)]
     fn add_forces(&self, ws: &Workspace, qd: &[f64], f: &mut [f64]) -> bool {
         let k = self.coordinate;
         let (s, c) = ws.sin_cos[k];
         let d = self.w + self.u.scale(c) + self.v.scale(s);
         let l2 = d.norm_squared();
-        let o2 = self
+        let o = self
             .near_frame
-            .map_or(0.0, |i| ws.world_t_frame[i].translation.norm_squared());
-        let size = 1.0 + 2.0 * (o2 + self.reach2);
-        if coincide(l2, 4.0 * size) {
+            .map_or(0.0, |i| ws.world_t_frame[i].translation.norm());
+        let size = 1.0 + o + self.extent;
+        if coincide(l2, 4.0 * size * size) {
             return false;
         }
         let l = l2.sqrt();
-        let margin = 1e-13 * size;
+        let margin = self.margin_per_metre * size;
         let [lo, hi] = self.stroke;
         if !(l >= lo + margin && l <= hi - margin) {
             return false;
@@ -294,8 +306,9 @@ impl HingeDistance {
             value: l,
             rate: grad * qd[k],
         });
-        f[k] -= mag * grad;
-        true
+        let force = mag * grad;
+        f[k] -= force;
+        force.is_finite()
     }
 }
 
@@ -367,8 +380,10 @@ impl SupportGroup {
         self.free.1 += point.scale(law.stiffness * law.free);
     }
 
+    /// Adds the group's forces to `f`; `false` if they are not finite (the moments can
+    /// overflow where the supports one by one do not: the caller then evaluates those).
     #[inline(always)]
-    fn add_forces(&self, ws: &Workspace, qd: &[f64], f: &mut [f64]) {
+    fn add_forces(&self, ws: &Workspace, qd: &[f64], f: &mut [f64]) -> bool {
         let m = self.coordinates;
         let (subspace, qd) = (&ws.subspace[..m], &qd[..m]);
         let placement = &ws.world_t_frame[self.frame];
@@ -393,6 +408,7 @@ impl SupportGroup {
         for (fj, s) in f[..m].iter_mut().zip(subspace) {
             *fj -= s.ang.x * py - s.ang.y * px + s.lin.z * total;
         }
+        f[..m].iter().all(|x| x.is_finite())
     }
 }
 
