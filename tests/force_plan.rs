@@ -30,26 +30,40 @@ fn one_by_one<C: MultibodyChain>(
     q: &[f64],
     qd: &[f64],
 ) -> (Vec<f64>, f64) {
+    let f = elements_one_by_one(sys, q, qd).unwrap();
+    let vmax = qd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = sys
+        .elements()
+        .iter()
+        .map(|e| {
+            let (k, c) = match e {
+                Element::PointSpring(e) => (e.stiffness(), e.damping()),
+                Element::Support(e) => (e.stiffness(), e.damping()),
+                Element::Cylinder(e) => (e.stiffness(), e.damping()),
+                Element::JointSpring(e) => (e.stiffness(), e.damping()),
+                Element::PointForce(_) => (0.0, 0.0),
+            };
+            (k + c * vmax * SIZE) * SIZE * SIZE
+        })
+        .sum();
+    (f, scale)
+}
+
+/// The elements' forces summed one element at a time, stopping at the first error.
+fn elements_one_by_one<C: MultibodyChain>(
+    sys: &MechanicalSystem<C>,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<Vec<f64>, Error> {
     let n = sys.dof();
     let mut ws = Workspace::new(sys.chain());
     forward_kinematics(sys.chain(), &mut ws, q).unwrap();
     let mut sc = ElementScratch::new(n);
     let mut f = vec![0.0; n];
-    let vmax = qd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let mut scale = 0.0;
-    for e in sys.elements() {
-        e.add_forces(sys.chain(), &ws, 0.0, q, qd, &mut sc, &mut f)
-            .unwrap();
-        let (k, c) = match e {
-            Element::PointSpring(e) => (e.stiffness(), e.damping()),
-            Element::Support(e) => (e.stiffness(), e.damping()),
-            Element::Cylinder(e) => (e.stiffness(), e.damping()),
-            Element::JointSpring(e) => (e.stiffness(), e.damping()),
-            Element::PointForce(_) => (0.0, 0.0),
-        };
-        scale += (k + c * vmax * SIZE) * SIZE * SIZE;
-    }
-    (f, scale)
+    sys.elements()
+        .iter()
+        .try_for_each(|e| e.add_forces(sys.chain(), &ws, 0.0, q, qd, &mut sc, &mut f))
+        .map(|()| f)
 }
 
 /// The system's right-hand-side forces (`element_forces_into`, the compiled plan) equal the
@@ -302,16 +316,7 @@ fn both_ways(
     let plan = sys
         .element_forces_into(&mut sys.workspace(), 0.0, q, qd, &mut f)
         .map(|()| f);
-    let mut ws = Workspace::new(sys.chain());
-    forward_kinematics(sys.chain(), &mut ws, q).unwrap();
-    let mut sc = ElementScratch::new(n);
-    let mut g = vec![0.0; n];
-    let elements = sys
-        .elements()
-        .iter()
-        .try_for_each(|e| e.add_forces(sys.chain(), &ws, 0.0, q, qd, &mut sc, &mut g))
-        .map(|()| g);
-    (plan, elements)
+    (plan, elements_one_by_one(sys, q, qd))
 }
 
 /// Near an element's error condition the plan hands over to the elements one by one, so the

@@ -8,7 +8,7 @@ use crate::spatial::{Mat3, Transform, Vec3};
 struct Frame {
     name: String,
     parent_t_joint: Transform,
-    /// `parent_t_joint.rotation.is_identity_bits()`, set once.
+    /// `parent_t_joint.rotation.is_identity_bits()`, set by `build` (after any projection).
     offset_is_translation: bool,
     joint: Joint,
     body: RigidBody,
@@ -142,7 +142,8 @@ impl SerialChainBuilder {
     ) -> Self {
         self.frames.push(Frame {
             name: name.into(),
-            offset_is_translation: parent_t_joint.rotation.is_identity_bits(),
+            // Set by `build`, after the rotation is final.
+            offset_is_translation: false,
             parent_t_joint,
             joint,
             body,
@@ -190,10 +191,9 @@ impl SerialChainBuilder {
                 // Accepted, but not orthonormal to rounding: the placements would not be rigid
                 // motions (lengths off by the defect). A rotation orthonormal to rounding (every
                 // identity, every rotation built from one angle) is kept bit for bit.
-                let r = nearest_rotation(&f.parent_t_joint.rotation);
-                frames[i].parent_t_joint.rotation = r;
-                frames[i].offset_is_translation = r.is_identity_bits();
+                frames[i].parent_t_joint.rotation = nearest_rotation(&f.parent_t_joint.rotation);
             }
+            frames[i].offset_is_translation = frames[i].parent_t_joint.rotation.is_identity_bits();
             let f = &frames[i];
             if f.joint.kind != JointKind::Fixed {
                 let n = f.joint.axis.norm();
