@@ -128,7 +128,9 @@ pub struct ReadmeDoctests;
 
 /// The traits and types most programs need: `use excavator_dynamics::prelude::*;`.
 pub mod prelude {
-    pub use crate::chain::{Joint, JointKind, MultibodyChain, RigidBody, SerialChain};
+    pub use crate::chain::{
+        Joint, JointKind, KinematicTree, MultibodyChain, RigidBody, SerialChain,
+    };
     pub use crate::error::{Error, Result};
     pub use crate::excavator::{Coord, Excavator, ExcavatorParams, Pose};
     pub use crate::ode::{OdeSystem, Stepper};

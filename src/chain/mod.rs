@@ -1,11 +1,11 @@
-//! Serial multibody chains: the [`MultibodyChain`] trait and its plain-data implementation
-//! [`SerialChain`].
+//! Kinematic trees: the [`MultibodyChain`] trait and its plain-data implementations
+//! [`KinematicTree`] and [`SerialChain`] (the tree whose parents are `i − 1`).
 //!
-//! A chain is a sequence of *frames* `0, 1, …, n_frames − 1`. Frame `i` is placed in its parent,
-//! frame `i − 1` (the world for frame 0), by a fixed transform `parent_t_joint(i)` followed by the
-//! motion of its joint:
+//! A machine is a tree of *frames* `0, 1, …, n_frames − 1`. Frame `i` is placed in its parent
+//! $\lambda(i)$ = [`parent(i)`](MultibodyChain::parent) (the world for `None`) by a fixed
+//! transform `parent_t_joint(i)` followed by the motion of its joint:
 //!
-//! $$ {}^{W}T_i(q) = {}^{W}T_{i-1}(q)\; {}^{i-1}T_{J_i}\; M_i(q_{k(i)}), $$
+//! $$ {}^{W}T_i(q) = {}^{W}T_{\lambda(i)}(q)\; {}^{\lambda(i)}T_{J_i}\; M_i(q_{k(i)}), $$
 //!
 //! where $M_i$ is a rotation about (revolute) or a translation along (prismatic) the joint axis,
 //! or the identity for a fixed joint. Moving joints take the coordinates `q[0], q[1], …` in frame
@@ -13,37 +13,43 @@
 //! (section "Transformation matrices"): for the excavator the frames are z_c, φ, θ (the
 //! undercarriage), the slewed platform (fixed, R_z(ψ)), then the boom, arm and bucket joints.
 //!
-//! **Invariant:** parents come before children (frame `i`'s parent is `i − 1`); every algorithm
-//! of the crate iterates frames in increasing order for the forward passes.
+//! **Invariant:** parents come before children ($\lambda(i) < i$); every algorithm of the crate
+//! iterates frames in increasing order for the forward passes and in decreasing order for the
+//! backward ones. A serial chain is the tree with $\lambda(i) = i - 1$.
 
 mod body;
 mod joint;
 mod segment;
 mod serial;
+mod tree;
 
 pub use body::RigidBody;
 pub use joint::{Joint, JointKind};
 pub(crate) use segment::JointShape;
 pub use segment::Segment;
 pub use serial::{SerialChain, SerialChainBuilder};
+pub use tree::{JointLimits, KinematicTree, KinematicTreeBuilder, Mimic};
 
 use crate::spatial::{Transform, Vec3};
 
-/// The segment of each frame of `chain`: the last coordinate at or upstream of the frame
-/// (`None` before the first coordinate). Points of frames with the same segment move together.
+/// The segment of each frame of `chain`: the coordinate of the nearest moving joint at or above
+/// the frame (`None` if every joint from the world to the frame is fixed). Points of frames
+/// with the same segment move together.
 pub(crate) fn segments_of_frames<C: MultibodyChain + ?Sized>(chain: &C) -> Vec<Option<usize>> {
-    (0..chain.n_frames())
-        .scan(None, |last, i| {
-            *last = chain.coordinate_of_frame(i).or(*last);
-            Some(*last)
-        })
-        .collect()
+    let mut out: Vec<Option<usize>> = Vec::with_capacity(chain.n_frames());
+    for i in 0..chain.n_frames() {
+        let s = chain
+            .coordinate_of_frame(i)
+            .or_else(|| chain.parent(i).and_then(|p| out[p]));
+        out.push(s);
+    }
+    out
 }
 
 /// Standard gravity, m/s² (ISO 80000-3), along +z: the world z axis points down.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
-/// A serial chain of rigid bodies connected by revolute, prismatic and fixed joints.
+/// A kinematic tree of rigid bodies connected by revolute, prismatic and fixed joints.
 ///
 /// Implementors provide the data; every algorithm of the crate (kinematics, dynamics, the
 /// mechanical system, URDF export) is written against this trait with static dispatch.
@@ -57,8 +63,15 @@ pub trait MultibodyChain {
     /// The joint of frame `i`.
     fn joint(&self, i: usize) -> &Joint;
 
-    /// The fixed placement of joint `i` in the parent frame `i − 1` (the world for `i = 0`),
-    /// before the joint's own motion.
+    /// The parent of frame `i`: `None` for the world, otherwise a frame index `< i` (parents
+    /// come before children). The provided implementation is the serial chain's `i − 1`.
+    #[inline]
+    fn parent(&self, i: usize) -> Option<usize> {
+        i.checked_sub(1)
+    }
+
+    /// The fixed placement of joint `i` in its parent frame [`parent(i)`](Self::parent) (the
+    /// world for `None`), before the joint's own motion.
     fn parent_t_joint(&self, i: usize) -> &Transform;
 
     /// The rigid body carried by frame `i` (after the joint's motion), in frame `i`.
@@ -89,6 +102,18 @@ pub trait MultibodyChain {
         (0..self.n_frames())
             .filter(|&i| self.joint(i).is_moving())
             .nth(k)
+    }
+
+    /// The name of coordinate `k`: the name of the frame (joint) that carries it (for an
+    /// imported URDF, the joint's name).
+    ///
+    /// # Panics
+    /// If `k >= dof()`.
+    fn coordinate_name(&self, k: usize) -> &str {
+        let i = self
+            .frame_of_coordinate(k)
+            .expect("coordinate_name: coordinate index out of range");
+        self.frame_name(i)
     }
 
     /// The chain's *segments* ([`Segment`]), one per coordinate, if the chain stores them:

@@ -9,13 +9,15 @@ use crate::spatial::{Axis, FixedRotation, SpatialInertia, Transform, Vec3};
 /// previous segment's frame.
 ///
 /// Frame `k` of the segments is the joint frame of coordinate `k` after the joint's motion
-/// (`frame_of_coordinate(k)` of the chain); frame `−1` is the world. The segment's placement in
-/// its parent is
+/// (`frame_of_coordinate(k)` of the chain); its parent segment $\lambda(k)$ =
+/// [`parent`](Self::parent) is the coordinate of the nearest moving joint above it (`None`: the
+/// world). The segment's placement in its parent is
 ///
-/// $$ {}^{k-1}T_k(q_k) = O_k\, M_k(q_k), $$
+/// $$ {}^{\lambda(k)}T_k(q_k) = O_k\, M_k(q_k), $$
 ///
 /// with $O_k$ = [`offset`](Self::offset), the product of the `parent_t_joint` of every frame
-/// from the previous coordinate's frame (exclusive) to this coordinate's frame (inclusive), and
+/// on the path from the parent segment's frame (exclusive) to this coordinate's frame
+/// (inclusive), and
 /// $M_k$ the joint's motion. This is the paper's chain of transformation matrices with the fixed
 /// ones multiplied out once. The dynamics algorithms work in these local frames
 /// ([`dynamics`](crate::dynamics)), so they need no world placements.
@@ -25,6 +27,7 @@ use crate::spatial::{Axis, FixedRotation, SpatialInertia, Transform, Vec3};
 /// the inner loop takes the short form of each transform.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
+    parent: Option<usize>,
     offset: Transform,
     joint: Joint,
     body: RigidBody,
@@ -53,9 +56,10 @@ pub(crate) enum JointShape {
 }
 
 impl Segment {
-    /// A segment from its offset $O_k$ (the joint's placement in the previous segment's frame, the
-    /// world for the first), its moving joint and the composite body it carries (in the joint
-    /// frame after the motion).
+    /// A segment from its offset $O_k$ (the joint's placement in the parent segment's frame, the
+    /// world for a root), its moving joint and the composite body it carries (in the joint
+    /// frame after the motion). Its parent is the world; set another with
+    /// [`with_parent`](Self::with_parent).
     ///
     /// A fixed `joint` acts as a prismatic joint along the zero vector (it never moves); chains
     /// only build segments for moving joints. The data are not validated here (a unit axis, a
@@ -73,6 +77,7 @@ impl Segment {
             translation: (offset.translation != identity.translation).then_some(offset.translation),
         };
         Segment {
+            parent: None,
             offset,
             joint,
             body,
@@ -81,36 +86,51 @@ impl Segment {
         }
     }
 
+    /// The same segment under the parent segment `parent` (`None`: the world).
+    pub fn with_parent(mut self, parent: Option<usize>) -> Self {
+        self.parent = parent;
+        self
+    }
+
     /// Coordinate `k`'s segment of `chain`, assembled from its frames: the offsets of the fixed
-    /// frames before the joint multiplied into its own, the bodies of the fixed frames after it
-    /// combined with its own ([`RigidBody::combined`]). A massless, motionless segment if
-    /// `k ≥ chain.dof()`.
+    /// frames on the path from the parent segment multiplied into its own, the bodies of the
+    /// fixed frames below it (reached through fixed joints only) combined with its own
+    /// ([`RigidBody::combined`]). A massless, motionless segment if `k ≥ chain.dof()`.
+    /// Allocates nothing.
     pub fn of_chain<C: MultibodyChain + ?Sized>(chain: &C, k: usize) -> Self {
         let Some(first) = chain.frame_of_coordinate(k) else {
             return Segment::new(Transform::identity(), Joint::fixed(), RigidBody::massless());
         };
-        // The fixed frames after the previous coordinate's frame (or from the root) lead here.
-        let start = (0..first)
-            .rev()
-            .find(|&i| chain.joint(i).is_moving())
-            .map_or(0, |i| i + 1);
-        let offset = (start..=first).fold(Transform::identity(), |t, i| {
-            t.compose(chain.parent_t_joint(i))
-        });
-        let mut body = *chain.body(first);
-        // Placement of frame i in frame `first` (fixed joints do not move).
-        let mut first_t_i = Transform::identity();
-        for i in first + 1..chain.n_frames() {
+        // Up from the joint through the fixed frames to the parent segment's frame (or the
+        // world): O_k = T_a · … · T_first, multiplied from the bottom.
+        let mut offset = *chain.parent_t_joint(first);
+        let mut up = chain.parent(first);
+        while let Some(i) = up {
             if chain.joint(i).is_moving() {
                 break;
             }
-            first_t_i = first_t_i.compose(chain.parent_t_joint(i));
+            offset = chain.parent_t_joint(i).compose(&offset);
+            up = chain.parent(i);
+        }
+        let parent = up.and_then(|i| chain.coordinate_of_frame(i));
+        let mut body = *chain.body(first);
+        // The fixed frames below `first`: those whose path up through fixed joints ends there.
+        for i in first + 1..chain.n_frames() {
             let b = chain.body(i);
-            if !b.is_massless() {
+            if b.is_massless() || chain.joint(i).is_moving() {
+                continue;
+            }
+            if let Some(first_t_i) = fixed_path(chain, first, i) {
                 body = body.combined(&b.transformed(&first_t_i));
             }
         }
-        Segment::new(offset, *chain.joint(first), body)
+        Segment::new(offset, *chain.joint(first), body).with_parent(parent)
+    }
+
+    /// The parent segment $\lambda(k)$ (`None`: the world).
+    #[inline]
+    pub fn parent(&self) -> Option<usize> {
+        self.parent
     }
 
     /// The fixed placement $O_k$ of the joint in the previous segment's frame (the world for the
@@ -127,5 +147,23 @@ impl Segment {
     /// The composite body of the segment, in its joint frame after the motion.
     pub fn body(&self) -> &RigidBody {
         &self.body
+    }
+}
+
+/// The placement of frame `i` in frame `top` if the path from `i` up to `top` crosses fixed
+/// joints only (`i`'s own included), `None` otherwise.
+fn fixed_path<C: MultibodyChain + ?Sized>(chain: &C, top: usize, i: usize) -> Option<Transform> {
+    let mut t = *chain.parent_t_joint(i);
+    let mut up = chain.parent(i);
+    loop {
+        let j = up?;
+        if j == top {
+            return Some(t);
+        }
+        if chain.joint(j).is_moving() {
+            return None;
+        }
+        t = chain.parent_t_joint(j).compose(&t);
+        up = chain.parent(j);
     }
 }

@@ -1,21 +1,13 @@
-//! [`SerialChain`]: a chain stored as plain data, built and validated by [`SerialChainBuilder`].
+//! [`SerialChain`]: the [`KinematicTree`] whose parents are `i − 1`, built by
+//! [`SerialChainBuilder`].
 
-use super::{Joint, JointKind, MultibodyChain, RigidBody, Segment};
-use crate::error::{Error, Result};
-use crate::spatial::{Mat3, Transform, Vec3};
+use super::{Joint, KinematicTree, KinematicTreeBuilder, MultibodyChain, RigidBody, Segment};
+use crate::error::Result;
+use crate::spatial::{Transform, Vec3};
 
-#[derive(Debug, Clone, PartialEq)]
-struct Frame {
-    name: String,
-    parent_t_joint: Transform,
-    /// `parent_t_joint.rotation.is_identity_bits()`, set by `build` (after any projection).
-    offset_is_translation: bool,
-    joint: Joint,
-    body: RigidBody,
-}
-
-/// A serial chain stored as plain data. Immutable once built; build with
-/// [`SerialChain::builder`].
+/// A serial chain: a [`KinematicTree`] in which frame `i`'s parent is frame `i − 1` (the world
+/// for frame 0). A thin wrapper: the data and every query are the tree's (it dereferences to
+/// it); the wrapper only guarantees the shape. Build with [`SerialChain::builder`].
 ///
 /// ```
 /// use excavator_dynamics::prelude::*;
@@ -31,21 +23,14 @@ struct Frame {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct SerialChain {
-    frames: Vec<Frame>,
-    gravity: Vec3,
-    dof: usize,
-    coordinate: Vec<Option<usize>>,
-    frame_of_coordinate: Vec<usize>,
-    /// Each coordinate's segment ([`MultibodyChain::segments`]), assembled once.
-    segments: Vec<Segment>,
+    tree: KinematicTree,
 }
 
 impl SerialChain {
     /// A builder with no frames and standard gravity `(0, 0, 9.80665)`.
     pub fn builder() -> SerialChainBuilder {
         SerialChainBuilder {
-            frames: Vec::new(),
-            gravity: Vec3::new(0.0, 0.0, super::STANDARD_GRAVITY),
+            tree: KinematicTree::builder(),
         }
     }
 
@@ -54,381 +39,123 @@ impl SerialChain {
     /// # Errors
     /// `i` out of range or an unphysical body.
     pub fn with_body(&self, i: usize, body: RigidBody) -> Result<Self> {
-        if i >= self.frames.len() {
-            return Err(Error::DimensionMismatch {
-                what: "frame index",
-                expected: self.frames.len(),
-                found: i,
-            });
-        }
-        body.validate(&format!("frames[{i}].body"))?;
-        let mut c = self.clone();
-        c.frames[i].body = body;
-        c.combine_segments();
-        Ok(c)
+        Ok(SerialChain {
+            tree: self.tree.with_body(i, body)?,
+        })
+    }
+
+    /// The chain as the tree it is.
+    pub fn as_tree(&self) -> &KinematicTree {
+        &self.tree
+    }
+
+    /// The chain as the tree it is (by value).
+    pub fn into_tree(self) -> KinematicTree {
+        self.tree
     }
 }
 
-impl SerialChain {
-    /// Reassembles the stored segments from the frames.
-    fn combine_segments(&mut self) {
-        self.segments = (0..self.dof).map(|k| Segment::of_chain(self, k)).collect();
+impl core::ops::Deref for SerialChain {
+    type Target = KinematicTree;
+    fn deref(&self) -> &KinematicTree {
+        &self.tree
     }
 }
 
+impl From<SerialChain> for KinematicTree {
+    fn from(c: SerialChain) -> Self {
+        c.tree
+    }
+}
+
+/// Every query answered by the tree.
 impl MultibodyChain for SerialChain {
     #[inline]
     fn n_frames(&self) -> usize {
-        self.frames.len()
+        self.tree.n_frames()
     }
     #[inline]
     fn frame_name(&self, i: usize) -> &str {
-        &self.frames[i].name
+        self.tree.frame_name(i)
+    }
+    #[inline]
+    fn parent(&self, i: usize) -> Option<usize> {
+        self.tree.parent(i)
     }
     #[inline]
     fn joint(&self, i: usize) -> &Joint {
-        &self.frames[i].joint
+        self.tree.joint(i)
     }
     #[inline]
     fn parent_t_joint(&self, i: usize) -> &Transform {
-        &self.frames[i].parent_t_joint
+        self.tree.parent_t_joint(i)
     }
     #[inline]
     fn body(&self, i: usize) -> &RigidBody {
-        &self.frames[i].body
+        self.tree.body(i)
     }
     #[inline]
     fn offset_is_translation(&self, i: usize) -> bool {
-        self.frames[i].offset_is_translation
+        self.tree.offset_is_translation(i)
     }
     #[inline]
     fn gravity(&self) -> Vec3 {
-        self.gravity
+        self.tree.gravity()
     }
     #[inline]
     fn segments(&self) -> Option<&[Segment]> {
-        Some(&self.segments)
+        self.tree.segments()
     }
     #[inline]
     fn dof(&self) -> usize {
-        self.dof
+        self.tree.dof()
     }
     #[inline]
     fn coordinate_of_frame(&self, i: usize) -> Option<usize> {
-        self.coordinate[i]
+        self.tree.coordinate_of_frame(i)
     }
     #[inline]
     fn frame_of_coordinate(&self, k: usize) -> Option<usize> {
-        self.frame_of_coordinate.get(k).copied()
+        self.tree.frame_of_coordinate(k)
     }
 }
 
-/// Builds a [`SerialChain`] frame by frame, parents first; [`build`](Self::build) validates.
+/// Builds a [`SerialChain`] frame by frame, each the child of the one before;
+/// [`build`](Self::build) validates.
 #[derive(Debug, Clone)]
 pub struct SerialChainBuilder {
-    frames: Vec<Frame>,
-    gravity: Vec3,
+    tree: KinematicTreeBuilder,
 }
 
 impl SerialChainBuilder {
     /// Appends a frame: its name, the fixed placement of its joint in the previous frame (the
     /// world for the first), the joint, and the body the frame carries.
     pub fn frame(
-        mut self,
+        self,
         name: impl Into<String>,
         parent_t_joint: Transform,
         joint: Joint,
         body: RigidBody,
     ) -> Self {
-        self.frames.push(Frame {
-            name: name.into(),
-            // Set by `build`, after the rotation is final.
-            offset_is_translation: false,
-            parent_t_joint,
-            joint,
-            body,
-        });
-        self
+        SerialChainBuilder {
+            tree: self.tree.frame(name, parent_t_joint, joint, body),
+        }
     }
 
     /// Sets the gravity acceleration in world axes, m/s².
-    pub fn gravity(mut self, g: Vec3) -> Self {
-        self.gravity = g;
-        self
+    pub fn gravity(self, g: Vec3) -> Self {
+        SerialChainBuilder {
+            tree: self.tree.gravity(g),
+        }
     }
 
-    /// Validates and builds.
+    /// Validates and builds ([`KinematicTreeBuilder::build`]).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming the field (`frames[i].…`, `gravity`) when a number is
-    /// not finite, a rotation is not orthonormal (tolerance 1e-9; a rotation within it but not
-    /// orthonormal to rounding is replaced by the nearest rotation), a joint axis is not a unit
-    /// vector (tolerance 1e-9; a joint axis within it is normalized), a body is unphysical ([`RigidBody::validate`]), or two frames share
-    /// a name; [`Error::DimensionMismatch`] for a chain with no frames.
+    /// As [`KinematicTreeBuilder::build`].
     pub fn build(self) -> Result<SerialChain> {
-        if self.frames.is_empty() {
-            return Err(Error::DimensionMismatch {
-                what: "number of frames",
-                expected: 1,
-                found: 0,
-            });
-        }
-        for (i, c) in self.gravity.to_array().iter().enumerate() {
-            if !c.is_finite() {
-                return Err(Error::invalid(
-                    format!("gravity[{i}]"),
-                    *c,
-                    "must be finite",
-                ));
-            }
-        }
-        let mut frames = self.frames;
-        for i in 0..frames.len() {
-            let f = &frames[i];
-            let defect =
-                validate_transform(&format!("frames[{i}].parent_t_joint"), &f.parent_t_joint)?;
-            if defect > 8.0 * f64::EPSILON {
-                // Accepted, but not orthonormal to rounding: the placements would not be rigid
-                // motions (lengths off by the defect). A rotation orthonormal to rounding (every
-                // identity, every rotation built from one angle) is kept bit for bit.
-                frames[i].parent_t_joint.rotation = nearest_rotation(&f.parent_t_joint.rotation);
-            }
-            frames[i].offset_is_translation = frames[i].parent_t_joint.rotation.is_identity_bits();
-            let f = &frames[i];
-            if f.joint.kind != JointKind::Fixed {
-                let n = f.joint.axis.norm();
-                if !n.is_finite() || (n - 1.0).abs() > 1e-9 {
-                    return Err(Error::invalid(
-                        format!("frames[{i}].joint.axis"),
-                        n,
-                        "joint axis must be a unit vector",
-                    ));
-                }
-                // Unit to rounding (a coordinate axis stays bit for bit what it was): the
-                // rotation I + sin q E + (1 − cos q) E² is orthonormal, and its derivative is
-                // the joint's motion subspace, only for a unit axis.
-                frames[i].joint.axis = f.joint.axis.scale(1.0 / n);
-            }
-            let f = &frames[i];
-            f.body.validate(&format!("frames[{i}].body"))?;
-            if frames[..i].iter().any(|g| g.name == f.name) {
-                return Err(Error::UnknownName {
-                    what: "frame name (duplicate)",
-                    name: f.name.clone(),
-                });
-            }
-        }
-        let mut coordinate = Vec::with_capacity(frames.len());
-        let mut frame_of_coordinate = Vec::new();
-        for (i, f) in frames.iter().enumerate() {
-            if f.joint.is_moving() {
-                coordinate.push(Some(frame_of_coordinate.len()));
-                frame_of_coordinate.push(i);
-            } else {
-                coordinate.push(None);
-            }
-        }
-        let mut chain = SerialChain {
-            dof: frame_of_coordinate.len(),
-            frames,
-            gravity: self.gravity,
-            coordinate,
-            frame_of_coordinate,
-            segments: Vec::new(),
-        };
-        chain.combine_segments();
-        Ok(chain)
-    }
-}
-
-/// Checks `t` (finite, a proper rotation within 1e-9) and returns the rotation's largest
-/// orthonormality defect $\max \lvert (R^\mathsf{T}R - I)_{ij}\rvert$.
-fn validate_transform(name: &str, t: &Transform) -> Result<f64> {
-    for (i, row) in t.rotation.m.iter().enumerate() {
-        for (j, v) in row.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(Error::invalid(
-                    format!("{name}.rotation[{i}][{j}]"),
-                    *v,
-                    "must be finite",
-                ));
-            }
-        }
-    }
-    for (i, v) in t.translation.to_array().iter().enumerate() {
-        if !v.is_finite() {
-            return Err(Error::invalid(
-                format!("{name}.translation[{i}]"),
-                *v,
-                "must be finite",
-            ));
-        }
-    }
-    let r = t.rotation;
-    let rtr = r.transpose().mul_mat(&r);
-    let mut worst = 0.0_f64;
-    for i in 0..3 {
-        for j in 0..3 {
-            let e = if i == j { 1.0 } else { 0.0 };
-            worst = worst.max((rtr.m[i][j] - e).abs());
-        }
-    }
-    if worst > 1e-9 || r.determinant() < 0.0 {
-        return Err(Error::invalid(
-            format!("{name}.rotation"),
-            worst,
-            "rotation must be orthonormal with determinant +1",
-        ));
-    }
-    Ok(worst)
-}
-
-/// The rotation nearest to `r`, a proper rotation to within 1e-9: one Newton–Schulz step of the
-/// polar decomposition, $R (3I - R^\mathsf{T}R)/2$, which squares the defect (1e-9 → 1e-18,
-/// below rounding).
-fn nearest_rotation(r: &Mat3) -> Mat3 {
-    let rtr = r.transpose().mul_mat(r);
-    r.mul_mat(&(Mat3::identity().scale(3.0) - rtr)).scale(0.5)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn pendulum() -> SerialChainBuilder {
-        SerialChain::builder().frame(
-            "a",
-            Transform::identity(),
-            Joint::revolute(Vec3::unit_y()),
-            RigidBody::point_mass(1.0, Vec3::new(0.0, 0.0, 1.0)),
-        )
-    }
-
-    #[test]
-    fn coordinates_skip_fixed_frames() {
-        let c = pendulum()
-            .frame(
-                "fix",
-                Transform::identity(),
-                Joint::fixed(),
-                RigidBody::massless(),
-            )
-            .frame(
-                "b",
-                Transform::identity(),
-                Joint::prismatic(Vec3::unit_x()),
-                RigidBody::massless(),
-            )
-            .build()
-            .unwrap();
-        assert_eq!(c.dof(), 2);
-        assert_eq!(c.coordinate_of_frame(1), None);
-        assert_eq!(c.coordinate_of_frame(2), Some(1));
-        assert_eq!(c.frame_of_coordinate(1), Some(2));
-        assert_eq!(c.frame_of_coordinate(2), None);
-    }
-
-    #[test]
-    fn builder_rejects_bad_data() {
-        let bad_axis = pendulum()
-            .frame(
-                "b",
-                Transform::identity(),
-                Joint::revolute(Vec3::new(1.0, 1.0, 0.0)),
-                RigidBody::massless(),
-            )
-            .build();
-        assert!(bad_axis
-            .unwrap_err()
-            .to_string()
-            .contains("frames[1].joint.axis"));
-        let mut t = Transform::identity();
-        t.translation.x = f64::NAN;
-        let bad_t = pendulum()
-            .frame("b", t, Joint::fixed(), RigidBody::massless())
-            .build();
-        assert!(bad_t
-            .unwrap_err()
-            .to_string()
-            .contains("frames[1].parent_t_joint.translation[0]"));
-        let dup = pendulum()
-            .frame(
-                "a",
-                Transform::identity(),
-                Joint::fixed(),
-                RigidBody::massless(),
-            )
-            .build();
-        assert!(dup.is_err());
-        assert!(SerialChain::builder().build().is_err());
-        let g = pendulum()
-            .gravity(Vec3::new(0.0, f64::INFINITY, 0.0))
-            .build();
-        assert!(g.unwrap_err().to_string().contains("gravity[1]"));
-    }
-
-    /// An axis accepted as unit (within 1e-9) is stored normalized to rounding; a coordinate
-    /// axis is kept bit for bit.
-    #[test]
-    fn nearly_unit_axes_are_normalized() {
-        let skew = Vec3::new(0.0, 0.6, 0.8).scale(1.0 + 9e-10);
-        let c = pendulum()
-            .frame(
-                "b",
-                Transform::identity(),
-                Joint::prismatic(skew),
-                RigidBody::massless(),
-            )
-            .build()
-            .unwrap();
-        assert_eq!(c.joint(0).axis, Vec3::unit_y());
-        let n = c.joint(1).axis.norm();
-        assert!(
-            (n - 1.0).abs() <= 2.0 * f64::EPSILON,
-            "|axis| − 1 = {:e}",
-            n - 1.0
-        );
-        assert!((skew.norm() - 1.0).abs() > 8e-10);
-    }
-
-    /// A rotation within the 1e-9 tolerance but off orthonormal by more than rounding is
-    /// replaced by the nearest rotation (orthonormal to a few ε); one orthonormal to rounding
-    /// is kept bit for bit.
-    #[test]
-    fn nearly_orthonormal_offsets_are_projected() {
-        use crate::spatial::{rot_x, rot_z};
-        let exact = rot_x(-0.7) * rot_z(1.1);
-        let off = rot_z(0.4).scale(1.0 + 4e-10);
-        let c = pendulum()
-            .frame(
-                "b",
-                Transform::from_rotation(exact),
-                Joint::fixed(),
-                RigidBody::massless(),
-            )
-            .frame(
-                "c",
-                Transform::from_rotation(off),
-                Joint::fixed(),
-                RigidBody::massless(),
-            )
-            .build()
-            .unwrap();
-        assert_eq!(c.parent_t_joint(1).rotation, exact);
-        let r = c.parent_t_joint(2).rotation;
-        let defect = |r: &Mat3| {
-            let rtr = r.transpose().mul_mat(r);
-            (0..3)
-                .flat_map(|i| (0..3).map(move |j| (i, j)))
-                .map(|(i, j)| (rtr.m[i][j] - if i == j { 1.0 } else { 0.0 }).abs())
-                .fold(0.0f64, f64::max)
-        };
-        assert!(defect(&off) > 7e-10);
-        assert!(defect(&r) <= 8.0 * f64::EPSILON, "{:e}", defect(&r));
-        // The nearest rotation of a uniformly scaled one is the rotation itself.
-        for (x, y) in r.m.iter().flatten().zip(rot_z(0.4).m.iter().flatten()) {
-            assert!((x - y).abs() <= 4.0 * f64::EPSILON, "{x} vs {y}");
-        }
-        assert!(!c.offset_is_translation(2));
+        Ok(SerialChain {
+            tree: self.tree.build()?,
+        })
     }
 }
