@@ -4,6 +4,7 @@
 //! for it by [`Workspace::new`] and reused for every call, so the inner loop allocates nothing.
 
 use crate::chain::{segments_of_frames, MultibodyChain, Segment};
+use crate::linalg::topology::Kernel;
 use crate::spatial::{Motion, SpatialInertia, Transform, Vec3, Wrench};
 use faer::MatRef;
 
@@ -30,6 +31,21 @@ pub struct Workspace {
     /// The segment each frame belongs to: the last coordinate at or upstream of the frame
     /// (`None` for the frames before the first moving joint, which never move).
     pub(crate) segment_of_frame: Vec<Option<usize>>,
+    /// The parent segment of each coordinate's segment, $\lambda(k)$ (`None`: the world).
+    pub(crate) parents: Vec<Option<usize>>,
+    /// The tree kernels' instance for `parents` ([`Kernel`]), chosen once.
+    pub(crate) kernel: Kernel,
+    /// Ancestry bits: bit `j` of row `k` (`words` words a row) is set if coordinate `j` is `k`
+    /// or one of its ancestors, i.e. if $q_j$ moves segment `k`.
+    pub(crate) ancestry: Vec<u64>,
+    /// Words per row of `ancestry`.
+    pub(crate) words: usize,
+    /// Spatial velocity of each segment (the tree passes).
+    pub(crate) velocity: Vec<Motion>,
+    /// Spatial acceleration of each segment (the tree passes).
+    pub(crate) accel: Vec<Motion>,
+    /// Composite inertia of each segment's subtree (the composite-rigid-body passes).
+    pub(crate) composite: Vec<SpatialInertia>,
     /// World placement of each frame, after its joint's motion.
     pub(crate) world_t_frame: Vec<Transform>,
     /// Joint axis of each frame in world axes (zero for fixed joints).
@@ -61,11 +77,34 @@ impl Workspace {
     pub fn new<C: MultibodyChain + ?Sized>(chain: &C) -> Self {
         let n = chain.dof();
         let nf = chain.n_frames();
+        let segment_of_frame = segments_of_frames(chain);
+        let parents: Vec<Option<usize>> = (0..n)
+            .map(|k| {
+                let f = chain.frame_of_coordinate(k)?;
+                chain.parent(f).and_then(|p| segment_of_frame[p])
+            })
+            .collect();
+        let words = n.div_ceil(64).max(1);
+        let mut ancestry = vec![0u64; n * words];
+        for k in 0..n {
+            let mut up = Some(k);
+            while let Some(j) = up {
+                ancestry[k * words + j / 64] |= 1 << (j % 64);
+                up = parents[j];
+            }
+        }
         Workspace {
             dof: n,
             n_frames: nf,
             coordinate: (0..nf).map(|i| chain.coordinate_of_frame(i)).collect(),
-            segment_of_frame: segments_of_frames(chain),
+            kernel: Kernel::of(&parents),
+            parents,
+            ancestry,
+            words,
+            velocity: vec![Motion::zero(); n],
+            accel: vec![Motion::zero(); n],
+            composite: vec![SpatialInertia::default(); n],
+            segment_of_frame,
             world_t_frame: vec![Transform::identity(); nf],
             axis_world: vec![Vec3::zeros(); nf],
             sin_cos: vec![(0.0, 1.0); n],
@@ -79,6 +118,19 @@ impl Workspace {
             factor: vec![0.0; n * n],
             scratch: vec![0.0; n],
         }
+    }
+
+    /// Whether coordinate `j` moves segment `k` (`j` is `k` or one of its ancestors).
+    #[inline(always)]
+    pub(crate) fn moves(&self, j: usize, k: usize) -> bool {
+        (self.ancestry[k * self.words + j / 64] >> (j % 64)) & 1 == 1
+    }
+
+    /// Whether coordinate `j` moves the points of segment `seg` (`None`: the ground or a
+    /// frame no joint moves).
+    #[inline(always)]
+    pub(crate) fn moves_segment(&self, j: usize, seg: Option<usize>) -> bool {
+        seg.is_some_and(|k| self.moves(j, k))
     }
 
     /// Number of coordinates the workspace is sized for.

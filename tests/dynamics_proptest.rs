@@ -3,7 +3,7 @@
 mod common;
 
 use common::{energy_assembly_mass_matrix, max_abs, quadratic_form};
-use excavator_dynamics::chain::{Joint, MultibodyChain, RigidBody, SerialChain};
+use excavator_dynamics::chain::{Joint, KinematicTree, MultibodyChain, RigidBody, SerialChain};
 use excavator_dynamics::dynamics;
 use excavator_dynamics::kinematics;
 use excavator_dynamics::spatial::{rot_axis, Transform, Vec3};
@@ -79,8 +79,10 @@ fn frame_spec() -> impl Strategy<Value = FrameSpec> {
         )
 }
 
-fn build(specs: &[FrameSpec]) -> SerialChain {
-    let mut b = SerialChain::builder();
+/// How each frame hangs: `None` the previous frame (a serial chain), `Some(x)` the frame
+/// `⌊x · (i + 1)⌋ − 1` for `x ∈ [0, 1)` (`−1`: the world, a new root).
+fn build(specs: &[FrameSpec], parents: &[Option<f64>]) -> KinematicTree {
+    let mut b = KinematicTree::builder();
     for (i, s) in specs.iter().enumerate() {
         let axis = match s.coordinate_axis {
             Some(0) => Vec3::unit_x(),
@@ -105,14 +107,27 @@ fn build(specs: &[FrameSpec]) -> SerialChain {
             Vec3::from_array(s.com),
             r * cuboid.inertia * r.transpose(),
         );
-        b = b.frame(format!("f{i}"), offset, joint, body);
+        let parent = match parents.get(i).copied().flatten() {
+            None => i.checked_sub(1),
+            Some(x) => ((x * (i + 1) as f64) as usize).min(i).checked_sub(1),
+        };
+        b = b.frame_under(parent, format!("f{i}"), offset, joint, body);
     }
-    b.build().expect("random chain is valid")
+    b.build().expect("random tree is valid")
 }
 
-fn chain_and_state() -> impl Strategy<Value = (SerialChain, Vec<f64>, Vec<f64>, Vec<f64>)> {
-    prop::collection::vec(frame_spec(), 1..7).prop_flat_map(|specs| {
-        let chain = build(&specs);
+/// Random serial chains of 1–12 frames (the fixed-size kernels up to 8 coordinates and the
+/// serial kernel of any length) and random trees of 1–60 frames (several roots, fixed frames
+/// anywhere), with a random state.
+fn chain_and_state() -> impl Strategy<Value = (KinematicTree, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let serial = prop::collection::vec(frame_spec(), 1..13).prop_map(|specs| (specs, Vec::new()));
+    let tree = prop::collection::vec(
+        (frame_spec(), prop::option::weighted(0.7, 0.0..1.0f64)),
+        1..61,
+    )
+    .prop_map(|v| v.into_iter().unzip::<_, _, Vec<_>, Vec<_>>());
+    prop_oneof![serial, tree].prop_flat_map(|(specs, parents)| {
+        let chain = build(&specs, &parents);
         let n = chain.dof();
         let v = move |r: f64| prop::collection::vec(-r..r, n);
         (Just(chain), v(3.2), v(2.0), v(2.0))
@@ -128,16 +143,24 @@ fn mat(ws: &Workspace) -> Vec<f64> {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
-    /// A symmetric positive definite (eigenvalues by faer, independent of the crate's Cholesky),
+    /// On serial chains and branched trees: A symmetric positive definite (eigenvalues by faer,
+    /// independent of the crate's factorization),
     /// ½ q̇ᵀ A q̇ = T (body velocities) to 1e-12 relative, A equal to the energy assembly from
-    /// body Jacobians, and A's columns equal to RNEA(q, 0, e_j) − g. Tolerances: the chains
-    /// reach ≈ 3 m from the origin with bodies ≥ 0.1 m, so world-origin inertias cancel by up to
-    /// (3/0.1)² ≈ 1e3 and rounding is ≈ 1e-13 relative to max|A|; 1e-10 leaves margin, and the
-    /// RNEA columns carry the gravity scale too.
+    /// body Jacobians, and A's columns equal to RNEA(q, 0, e_j) − g. Tolerances: with bodies
+    /// ≥ 0.1 m at up to R from the origin, world-origin inertias cancel by up to (R/0.1)² and
+    /// rounding is ≈ 1e-13 · (R/3 m)² relative to max|A| (1e-13 at the 3 m of a 6-frame
+    /// chain); `tol` = 1e-10 · (1 + (R/3 m)²) keeps the same margin of 1e3 at every size (R
+    /// is measured: a frame sits at most 0.87 m from its parent, so a 60-frame tree may reach
+    /// ≈ 50 m), and the RNEA columns carry the gravity scale too.
     #[test]
     fn mass_matrix_properties((chain, q, qd, qdd) in chain_and_state()) {
         let n = chain.dof();
         let mut ws = Workspace::new(&chain);
+        kinematics::forward_kinematics(&chain, &mut ws, &q).unwrap();
+        let reach = (0..chain.n_frames())
+            .map(|i| ws.world_t_frame(i).translation.norm() + 0.7)
+            .fold(0.0, f64::max);
+        let tol = 1e-10 * (1.0 + (reach / 3.0).powi(2));
         dynamics::mass_matrix(&chain, &mut ws, &q).unwrap();
         let a = mat(&ws);
         let scale = max_abs(&a);
@@ -155,7 +178,7 @@ proptest! {
 
         let e = energy_assembly_mass_matrix(&chain, &q);
         for k in 0..n * n {
-            prop_assert!((a[k] - e[k]).abs() <= 1e-10 * scale, "A[{}] {} vs {}", k, a[k], e[k]);
+            prop_assert!((a[k] - e[k]).abs() <= tol * scale, "A[{}] {} vs {}", k, a[k], e[k]);
         }
 
         let zero = vec![0.0; n];
@@ -168,7 +191,7 @@ proptest! {
             ej[j] = 1.0;
             dynamics::rnea(&chain, &mut ws, &q, &zero, &ej, &mut tau).unwrap();
             for i in 0..n {
-                prop_assert!((tau[i] - g[i] - a[i + j * n]).abs() <= 1e-10 * col_scale);
+                prop_assert!((tau[i] - g[i] - a[i + j * n]).abs() <= tol * col_scale);
             }
         }
 
@@ -189,14 +212,79 @@ proptest! {
         let a_world = mat(&ws);
         let b_world = ws.bias().to_vec();
         for k in 0..n * n {
-            prop_assert!((a[k] - a_world[k]).abs() <= 1e-10 * scale,
+            prop_assert!((a[k] - a_world[k]).abs() <= tol * scale,
                 "A[{}] {} (segment frames) vs {} (world)", k, a[k], a_world[k]);
         }
         dynamics::nonlinear_effects(&chain, &mut ws, &q, &qd).unwrap();
         let b_scale = max_abs(&b_world) + scale * (1.0 + max_abs(&qd).powi(2));
         for (i, (x, y)) in ws.bias().iter().zip(&b_world).enumerate() {
-            prop_assert!((x - y).abs() <= 1e-10 * b_scale,
+            prop_assert!((x - y).abs() <= tol * b_scale,
                 "c + g [{}] {} (segment frames) vs {} (world)", i, x, y);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The tree kernel against the serial ones on the same chain: a serial chain of 1–12 frames
+    /// (fixed-size kernels up to 8 coordinates, the serial kernel beyond) and the same chain
+    /// with one more root carrying its own coordinate (which makes the parent array a tree and
+    /// selects the tree kernel). The chain's block of A and of c + g, and of the forward
+    /// dynamics, must be the same numbers: the same source walked two ways, so agreement to a
+    /// few ulps (1e-13 relative to max|A|), and the extra root is decoupled (exact zeros).
+    #[test]
+    fn tree_kernel_equals_serial_kernels(
+        specs in prop::collection::vec(frame_spec(), 1..13),
+        extra in frame_spec(),
+        x in prop::collection::vec(-2.0..2.0f64, 26),
+    ) {
+        let chain = build(&specs, &[]);
+        let mut all = specs.clone();
+        all.push(FrameSpec { kind: 0, ..extra });
+        let mut parents = vec![None; specs.len()];
+        parents.push(Some(0.0));
+        let tree = build(&all, &parents);
+        let n = chain.dof();
+        let m = tree.dof();
+        prop_assert_eq!(m, n + 1);
+        let (q, qd) = (&x[..n], &x[13..13 + n]);
+        let mut qt = q.to_vec();
+        qt.resize(m, 0.3);
+        let mut qdt = qd.to_vec();
+        qdt.resize(m, -0.4);
+        let mut ws = Workspace::new(&chain);
+        let mut wt = Workspace::new(&tree);
+        dynamics::mass_matrix(&chain, &mut ws, q).unwrap();
+        dynamics::mass_matrix(&tree, &mut wt, &qt).unwrap();
+        let (a, at) = (ws.mass_matrix_ref(), wt.mass_matrix_ref());
+        let scale = max_abs(&mat(&ws));
+        for i in 0..m {
+            for j in 0..m {
+                if i < n && j < n {
+                    prop_assert!((a[(i, j)] - at[(i, j)]).abs() <= 1e-13 * scale);
+                } else if (i < n) != (j < n) {
+                    prop_assert_eq!(at[(i, j)], 0.0);
+                }
+            }
+        }
+        dynamics::nonlinear_effects(&chain, &mut ws, q, qd).unwrap();
+        dynamics::nonlinear_effects(&tree, &mut wt, &qt, &qdt).unwrap();
+        let h_scale = max_abs(ws.bias()) + scale;
+        for i in 0..n {
+            prop_assert!((ws.bias()[i] - wt.bias()[i]).abs() <= 1e-13 * h_scale);
+        }
+        let tau = vec![0.5; n];
+        let mut taut = tau.clone();
+        taut.resize(m, 0.0);
+        let (mut qdd, mut qddt) = (vec![0.0; n], vec![0.0; m]);
+        dynamics::forward_dynamics(&chain, &mut ws, q, qd, &tau, &mut qdd).unwrap();
+        dynamics::forward_dynamics(&tree, &mut wt, &qt, &qdt, &taut, &mut qddt).unwrap();
+        let eig = ws.mass_matrix_ref().self_adjoint_eigenvalues(Side::Lower).unwrap();
+        let cond = eig[n - 1] / eig[0];
+        for i in 0..n {
+            prop_assert!((qdd[i] - qddt[i]).abs() <= 1e-13 * cond * (1.0 + max_abs(&qdd)),
+                "qdd[{}] {} vs {}", i, qdd[i], qddt[i]);
         }
     }
 }

@@ -312,8 +312,8 @@ impl KinematicTreeBuilder {
             }
         }
         let mut frames = self.frames;
-        for i in 0..frames.len() {
-            if let Some(p) = frames[i].parent {
+        for (i, f) in frames.iter_mut().enumerate() {
+            if let Some(p) = f.parent {
                 if p >= i {
                     return Err(Error::invalid(
                         format!("frames[{i}].parent"),
@@ -322,17 +322,15 @@ impl KinematicTreeBuilder {
                     ));
                 }
             }
-            let f = &frames[i];
             let defect =
                 validate_transform(&format!("frames[{i}].parent_t_joint"), &f.parent_t_joint)?;
             if defect > 8.0 * f64::EPSILON {
                 // Accepted, but not orthonormal to rounding: the placements would not be rigid
                 // motions (lengths off by the defect). A rotation orthonormal to rounding (every
                 // identity, every rotation built from one angle) is kept bit for bit.
-                frames[i].parent_t_joint.rotation = nearest_rotation(&f.parent_t_joint.rotation);
+                f.parent_t_joint.rotation = nearest_rotation(&f.parent_t_joint.rotation);
             }
-            frames[i].offset_is_translation = frames[i].parent_t_joint.rotation.is_identity_bits();
-            let f = &frames[i];
+            f.offset_is_translation = f.parent_t_joint.rotation.is_identity_bits();
             if f.joint.kind != JointKind::Fixed {
                 let n = f.joint.axis.norm();
                 if !n.is_finite() || (n - 1.0).abs() > 1e-9 {
@@ -345,9 +343,8 @@ impl KinematicTreeBuilder {
                 // Unit to rounding (a coordinate axis stays bit for bit what it was): the
                 // rotation I + sin q E + (1 − cos q) E² is orthonormal, and its derivative is
                 // the joint's motion subspace, only for a unit axis.
-                frames[i].joint.axis = f.joint.axis.scale(1.0 / n);
+                f.joint.axis = f.joint.axis.scale(1.0 / n);
             }
-            let f = &frames[i];
             f.body.validate(&format!("frames[{i}].body"))?;
             if let Some(l) = &f.limits {
                 validate_limits(&format!("frames[{i}].limits"), l)?;

@@ -26,11 +26,18 @@ pub fn kinetic_energy<C: MultibodyChain + ?Sized>(
     // Segment by segment, in their own frames (the bodies before the first coordinate do not
     // move): v_k = X_k v_{k−1} + S_k q̇_k, T = ½ Σ v_k · I_k v_k.
     let t = with_segments(chain, ws, |segments, ws| {
-        let mut v = Motion::zero();
+        let Workspace {
+            sin_cos,
+            velocity,
+            parents,
+            ..
+        } = ws;
         let mut t = 0.0;
         for (k, seg) in segments.iter().enumerate() {
-            let from_parent = Placed::new(seg, ws.sin_cos[k], q[k]).motion_from_parent(v);
-            v = add_joint_motion(seg, from_parent, qd[k]);
+            let vp = parents[k].map_or(Motion::zero(), |i| velocity[i]);
+            let from_parent = Placed::new(seg, sin_cos[k], q[k]).motion_from_parent(vp);
+            let v = add_joint_motion(seg, from_parent, qd[k]);
+            velocity[k] = v;
             t += v.dot(seg.inertia.mul_motion(v));
         }
         t

@@ -1,19 +1,20 @@
-//! Forward dynamics $\ddot q = A^{-1}(\tau - c - g)$ (paper, eq. 8–10) by the square-root-free
-//! Cholesky factorization $A = L D L^\mathsf{T}$.
+//! Forward dynamics $\ddot q = A^{-1}(\tau - c - g)$ (paper, eq. 8–10) by the tree-sparse
+//! factorization $A = L^\mathsf{T} D L$ ([`linalg`](crate::linalg), Featherstone §6.5).
 
 use super::check_result;
 use super::world_frame::{crba_world, nonlinear_effects_world, prepare_world};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, Error, Result};
 use crate::kinematics::check_workspace_and_q;
-use crate::linalg::{ldlt_factor_into, ldlt_solve_in_place};
+use crate::linalg::topology::with_parents;
+use crate::linalg::{ltdl_factor_in_place, ltdl_solve_in_place};
 use crate::workspace::Workspace;
 
 /// Forward dynamics: solves $A(q)\,\ddot q = \tau - c(q,\dot q) - g(q)$ for `qdd`, where `tau`
 /// holds every generalized force other than gravity and the inertial ones. Allocates nothing.
 ///
 /// Afterwards `ws` holds $A(q)$ ([`Workspace::mass_matrix_ref`]), $c + g$
-/// ([`Workspace::bias`]) and the $L D L^\mathsf{T}$ factor of $A$, so a caller can reuse them.
+/// ([`Workspace::bias`]) and the $L^\mathsf{T} D L$ factor of $A$, so a caller can reuse them.
 ///
 /// ```
 /// use excavator_dynamics::{dynamics, test_models, Workspace};
@@ -76,7 +77,7 @@ pub(crate) fn forward_dynamics_prepared<C: MultibodyChain + ?Sized>(
 
 /// Solves $A x = b$ in place (`rhs` holds $b$, then $x$) with the inertia matrix currently in
 /// `ws` (from [`mass_matrix`](super::mass_matrix) or [`forward_dynamics`]): factors it into the
-/// workspace's factor storage ($L D L^\mathsf{T}$) and solves. Allocates nothing.
+/// workspace's factor storage ($L^\mathsf{T} D L$) and solves. Allocates nothing.
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] if `rhs.len() != ws.dof()`; [`Error::NonFinite`] for NaN/∞ in
@@ -89,8 +90,17 @@ pub fn solve_mass_matrix(ws: &mut Workspace, rhs: &mut [f64]) -> Result<()> {
 }
 
 fn factor_and_solve(ws: &mut Workspace, rhs: &mut [f64]) -> Result<()> {
-    let n = ws.dof;
-    ldlt_factor_into(&ws.mass, &mut ws.factor, n, "mass matrix")?;
-    ldlt_solve_in_place(&ws.factor, n, rhs);
+    let Workspace {
+        mass,
+        factor,
+        parents,
+        kernel,
+        ..
+    } = ws;
+    factor.copy_from_slice(mass);
+    with_parents!(*kernel, parents, |p| {
+        ltdl_factor_in_place(p, factor, "mass matrix")?;
+        ltdl_solve_in_place(p, factor, rhs);
+    });
     Ok(())
 }

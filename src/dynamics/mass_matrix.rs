@@ -5,7 +5,8 @@ use super::link::{inertia_times_subspace, project, Placed};
 use super::{check_result, prepare, with_segments};
 use crate::chain::{MultibodyChain, Segment};
 use crate::error::Result;
-use crate::spatial::{SpatialInertia, Wrench};
+use crate::linalg::topology::{with_parents, Parents};
+use crate::spatial::SpatialInertia;
 use crate::workspace::Workspace;
 
 /// Computes the inertia matrix $A(q)$ (paper, eq. 4–5) into `ws`; read it with
@@ -40,116 +41,58 @@ pub fn mass_matrix<C: MultibodyChain + ?Sized>(
 /// sines and cosines are in `ws`).
 pub(crate) fn crba<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace, q: &[f64]) {
     with_segments(chain, ws, |segments, ws| {
-        let n = ws.dof;
-        let Workspace { sin_cos, mass, .. } = ws;
-        // The excavator's size gets its own instance, fully unrolled (the size is a constant).
-        if n == 6 {
-            let mut crba = Crba::new(&segments[..6], &sin_cos[..6], &q[..6], &mut mass[..36]);
-            // Written out hop by hop: the compiler does not unroll the loop of
-            // `Crba::column` (its body is large), and its control would cost more than the
-            // component picks.
-            macro_rules! column {
-                ($k:literal $(, $j:literal)*) => {{
-                    let mut _f = crba.start($k);
-                    $(_f = crba.hop($k, $j, _f);)*
-                    crba.end($k);
-                }};
-            }
-            column!(5, 4, 3, 2, 1, 0);
-            column!(4, 3, 2, 1, 0);
-            column!(3, 2, 1, 0);
-            column!(2, 1, 0);
-            column!(1, 0);
-            column!(0);
-        } else {
-            let mut crba = Crba::new(segments, sin_cos, q, mass);
-            for k in (0..n).rev() {
-                crba.column(k);
-            }
-        }
+        let Workspace {
+            sin_cos,
+            mass,
+            composite,
+            parents,
+            kernel,
+            ..
+        } = ws;
+        with_parents!(*kernel, parents, |p| crba_kernel(
+            p, segments, sin_cos, q, mass, composite
+        ));
     });
 }
 
-/// The state of the pass: columns `n − 1` down to `k` of $A$ are written, `composite` holds the
-/// composite inertia of segments `k..n` in frame `k − 1` (anything before the first column).
-struct Crba<'a> {
-    segments: &'a [Segment],
-    sin_cos: &'a [(f64, f64)],
-    q: &'a [f64],
-    mass: &'a mut [f64],
-    composite: SpatialInertia,
-}
-
-impl<'a> Crba<'a> {
-    #[inline(always)]
-    fn new(
-        segments: &'a [Segment],
-        sin_cos: &'a [(f64, f64)],
-        q: &'a [f64],
-        mass: &'a mut [f64],
-    ) -> Self {
-        let composite = SpatialInertia::zero();
-        Crba {
-            segments,
-            sin_cos,
-            q,
-            mass,
-            composite,
+/// Column `k` of $A$ for `k = n − 1, …, 0` (and row `k`, by symmetry): the composite inertia
+/// $I^c_k$ of segment `k`'s subtree in frame `k` moving with $S_k$, its momentum carried up to
+/// each ancestor `j` and projected on $S_j$; then $I^c_k$ is carried to the parent's frame and
+/// added to the parent's composite. Entries of unrelated pairs (different branches) are zero.
+#[inline(always)]
+fn crba_kernel<P: Parents>(
+    p: P,
+    segments: &[Segment],
+    sin_cos: &[(f64, f64)],
+    q: &[f64],
+    mass: &mut [f64],
+    composite: &mut [SpatialInertia],
+) {
+    let n = p.len();
+    let (segments, sin_cos, q) = (&segments[..n], &sin_cos[..n], &q[..n]);
+    let (mass, composite) = (&mut mass[..n * n], &mut composite[..n]);
+    if !P::SERIAL {
+        mass.fill(0.0);
+    }
+    for (c, seg) in composite.iter_mut().zip(segments) {
+        *c = seg.inertia;
+    }
+    let placed = |k: usize| Placed::new(&segments[k], sin_cos[k], q[k]);
+    for k in (0..n).rev() {
+        let seg = &segments[k];
+        let mut f = inertia_times_subspace(seg, &composite[k]);
+        mass[k * n + k] = project(seg, f);
+        let mut j = k;
+        while let Some(i) = p.parent(j) {
+            f = placed(j).wrench_to_parent(f);
+            let x = project(&segments[i], f);
+            mass[k * n + i] = x;
+            mass[i * n + k] = x;
+            j = i;
         }
-    }
-
-    /// Segment `k` at its coordinate.
-    #[inline(always)]
-    fn placed(&self, k: usize) -> Placed<'a> {
-        Placed::new(&self.segments[k], self.sin_cos[k], self.q[k])
-    }
-
-    /// Column `k` of $A$ (and row `k`, by symmetry): the composite inertia of segments `k..n`
-    /// in frame `k` moving with $S_k$, its momentum carried back to each frame `j < k` and
-    /// projected on $S_j$.
-    #[inline(always)]
-    fn column(&mut self, k: usize) {
-        let mut f = self.start(k);
-        for j in (0..k).rev() {
-            f = self.hop(k, j, f);
-        }
-        self.end(k);
-    }
-
-    /// Adds segment `k` to the composite (segments `k + 1..n`, now in frame `k`), writes
-    /// $A_{kk}$ and returns the momentum $I^c_k S_k$.
-    #[inline(always)]
-    fn start(&mut self, k: usize) -> Wrench {
-        let n = self.segments.len();
-        let seg = &self.segments[k];
-        // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
-        self.composite = if k + 1 == n {
-            seg.inertia
-        } else {
-            self.composite.add(&seg.inertia)
-        };
-        let f = inertia_times_subspace(seg, &self.composite);
-        self.mass[k * n + k] = project(seg, f);
-        f
-    }
-
-    /// Carries column `k`'s momentum `f` from frame `j + 1` to frame `j` and writes $A_{jk}$
-    /// and $A_{kj}$; returns the carried momentum.
-    #[inline(always)]
-    fn hop(&mut self, k: usize, j: usize, f: Wrench) -> Wrench {
-        let n = self.segments.len();
-        let f = self.placed(j + 1).wrench_to_parent(f);
-        let x = project(&self.segments[j], f);
-        self.mass[k * n + j] = x;
-        self.mass[j * n + k] = x;
-        f
-    }
-
-    /// Carries the composite inertia of segments `k..n` from frame `k` to frame `k − 1`.
-    #[inline(always)]
-    fn end(&mut self, k: usize) {
-        if k > 0 {
-            self.composite = self.placed(k).inertia_to_parent(&self.composite);
+        if let Some(i) = p.parent(k) {
+            let carried = placed(k).inertia_to_parent(&composite[k]);
+            composite[i] = composite[i].add(&carried);
         }
     }
 }

@@ -25,36 +25,46 @@
 //!
 //! ## Algorithms
 //! The algorithms run over *segments*, not frames: coordinate $k$'s segment is its frame and the
-//! fixed frames after it, which share one motion, so their bodies act as one
+//! fixed frames below it, which share one motion, so their bodies act as one
 //! ([`MultibodyChain::segments`], assembled once when a
-//! [`SerialChain`](crate::chain::SerialChain) is built); bodies before the first coordinate
-//! never move and drop out. In [`mass_matrix`], [`rnea`], [`nonlinear_effects`] and
-//! [`kinetic_energy`] each segment's quantities are spatial vectors at its own frame's origin in
-//! its own axes (Featherstone,
+//! [`KinematicTree`](crate::chain::KinematicTree) is built); bodies above the first coordinate
+//! of their branch never move and drop out. Segments form a tree: $\lambda(k) < k$ is segment
+//! $k$'s parent ([`Segment::parent`]), $\nu(k)$ its subtree (itself and every descendant). In
+//! [`mass_matrix`], [`rnea`], [`nonlinear_effects`] and [`kinetic_energy`] each segment's
+//! quantities are spatial vectors at its own frame's origin in its own axes (Featherstone,
 //! *Rigid Body Dynamics Algorithms*, 2008, ch. 2 and 5–6): there its body's spatial inertia
 //! $I_k$ and its joint's motion subspace $S_k$ are constants, and only the segment-to-parent
-//! transforms ${}^{k-1}X_k(q_k)$ (a rotation about, or a shift along, one axis, then the fixed
-//! offset) depend on $q$. No world placement is needed. Below, "body $b$" is a segment:
-//! - [`mass_matrix`]: the composite-rigid-body algorithm. Body $b$ moves only with the
-//!   coordinates $\le b$, so column $j$ of $A$ is the momentum of the composite body of all
-//!   segments $\ge j$ moving with joint $j$'s motion subspace,
-//!   $A_{ij} = S_i^\mathsf{T}\, {}^{i}X_j^{*} \big(I^c_j S_j\big)$ for $i \le j$, with
-//!   $I^c_j = I_j + {}^{j}X_{j+1}^{*} I^c_{j+1} {}^{j+1}X_j$. This is the energy assembly above
-//!   reorganised (a test checks it against that formula built from the body Jacobians).
+//! transforms ${}^{\lambda(k)}X_k(q_k)$ (a rotation about, or a shift along, one axis, then the
+//! fixed offset) depend on $q$. No world placement is needed. Below, "body $b$" is a segment:
+//! - [`mass_matrix`]: the composite-rigid-body algorithm (Featherstone §6.2). Body $b$ moves
+//!   only with the coordinates of its ancestors and itself, so column $j$ of $A$ is the momentum
+//!   of the composite body $\nu(j)$ moving with joint $j$'s motion subspace,
+//!   $A_{ij} = S_i^\mathsf{T}\, {}^{i}X_j^{*} \big(I^c_j S_j\big)$ for $i$ an ancestor of $j$ (and
+//!   zero for two coordinates on different branches), with
+//!   $I^c_j = I_j + \sum_{\lambda(c) = j} {}^{j}X_c^{*} I^c_c\, {}^{c}X_j$. This is the energy
+//!   assembly above reorganised (a test checks it against that formula built from the body
+//!   Jacobians).
 //! - [`rnea`]: recursive Newton–Euler inverse dynamics $\tau = A\ddot q + c + g$. Gravity enters
-//!   as a world acceleration $-g$; $v_k = {}^kX_{k-1} v_{k-1} + S_k\dot q_k$,
-//!   $a_k = {}^kX_{k-1} a_{k-1} + S_k\ddot q_k + v_k \times S_k \dot q_k$; each body's wrench is
-//!   $W_k = I_k a_k + v_k \times^* I_k v_k$; $\tau_k = S_k^\mathsf{T} F_k$ with
-//!   $F_k = W_k + {}^{k}X_{k+1}^{*} F_{k+1}$.
+//!   as a world acceleration $-g$; $v_k = {}^kX_{\lambda(k)} v_{\lambda(k)} + S_k\dot q_k$,
+//!   $a_k = {}^kX_{\lambda(k)} a_{\lambda(k)} + S_k\ddot q_k + v_k \times S_k \dot q_k$; each body's
+//!   wrench is $W_k = I_k a_k + v_k \times^* I_k v_k$; $\tau_k = S_k^\mathsf{T} F_k$ with
+//!   $F_k = W_k + \sum_{\lambda(c) = k} {}^{k}X_{c}^{*} F_c$.
 //! - [`nonlinear_effects`]: $c + g$ = `rnea` with $\ddot q = 0$ (exact, no differencing).
 //! - [`forward_dynamics`]: $A$ and $c + g$ by the same two algorithms with every quantity in
 //!   world axes at the world origin, on one forward-kinematics pass (the placements the force
 //!   elements of a [`MechanicalSystem`](crate::system::MechanicalSystem) need as well; there
-//!   the motion subspaces need no transforms and the composite inertias are plain sums), then a
-//!   hand-written square-root-free Cholesky factorization $A = L D L^\mathsf{T}$
-//!   ([`linalg`](crate::linalg)) on the workspace's flat storage. A test checks that both
-//!   implementations give the same $A$ and $c + g$.
+//!   the motion subspaces need no transforms and the composite inertias are plain sums), then
+//!   the tree-sparse factorization $A = L^\mathsf{T} D L$ (Featherstone §6.5,
+//!   [`linalg`](crate::linalg)) on the workspace's flat storage: $O(\sum_k d_k^2)$ for depths
+//!   $d_k$, not $O(n^3)$. A test checks that both implementations give the same $A$ and $c + g$.
 //! - [`kinetic_energy`], [`gravity_potential`]: $T$ and $V_g$.
+//!
+//! **One code path.** Each pass is written once, generic over the tree's parent array; the
+//! workspace picks its instance once when it is built: a serial chain of up to 8 coordinates
+//! gets a kernel of constant size (its loops unroll), longer serial chains and branched trees
+//! the general ones. The same property suites run on all of them (serial chains of 1–12
+//! coordinates, random trees of up to 60), and a test checks the tree kernel against the serial
+//! ones on the same chain.
 //!
 //! Every function validates its inputs, does its own kinematics for the given `q`, allocates
 //! nothing, and reports a result that overflowed as an error.

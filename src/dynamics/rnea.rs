@@ -5,6 +5,7 @@ use super::link::{add_joint_motion, cross_joint_motion, project, Placed};
 use super::{check_result, prepare, with_segments};
 use crate::chain::{MultibodyChain, Segment};
 use crate::error::{check_finite_slice, Error, Result};
+use crate::linalg::topology::{with_parents, Parents};
 use crate::spatial::{Motion, Vec3, Wrench};
 use crate::workspace::Workspace;
 
@@ -55,63 +56,103 @@ pub(crate) fn rnea_pass<C: MultibodyChain + ?Sized>(
             sin_cos,
             wrench,
             bias,
+            velocity,
+            accel,
+            parents,
+            kernel,
             ..
         } = ws;
         let tau = tau.unwrap_or(bias);
-        // The excavator's size gets its own instance, fully unrolled (the size is a constant).
-        if tau.len() == 6 {
-            let qdd = qdd.map(|x| &x[..6]);
-            let (sc, w) = (&sin_cos[..6], &mut wrench[..6]);
-            rnea_kernel(&segments[..6], gravity, sc, &q[..6], &qd[..6], qdd, w, tau);
-        } else {
-            rnea_kernel(segments, gravity, sin_cos, q, qd, qdd, wrench, tau);
-        }
+        let motion = Motions { velocity, accel };
+        with_parents!(*kernel, parents, |p| rnea_kernel(
+            p, segments, gravity, sin_cos, q, qd, qdd, motion, wrench, tau
+        ));
     });
+}
+
+/// The velocity and acceleration buffers of the forward pass.
+pub(crate) struct Motions<'a> {
+    pub(crate) velocity: &'a mut [Motion],
+    pub(crate) accel: &'a mut [Motion],
+}
+
+impl Motions<'_> {
+    /// The velocity and acceleration of the parent of segment `k`, `None` for the world (at
+    /// rest); `last` holds segment `k − 1`'s, so a serial step reads them from registers, not
+    /// back from the buffers just written.
+    #[inline(always)]
+    pub(crate) fn of_parent(
+        &self,
+        parent: Option<usize>,
+        k: usize,
+        last: (Motion, Motion),
+    ) -> Option<(Motion, Motion)> {
+        match parent {
+            None => None,
+            Some(i) if i + 1 == k => Some(last),
+            Some(i) => Some((self.velocity[i], self.accel[i])),
+        }
+    }
 }
 
 /// The two Newton–Euler sweeps over the segments.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn rnea_kernel(
+fn rnea_kernel<P: Parents>(
+    p: P,
     segments: &[Segment],
     gravity: Vec3,
     sin_cos: &[(f64, f64)],
     q: &[f64],
     qd: &[f64],
     qdd: Option<&[f64]>,
+    motion: Motions<'_>,
     wrench: &mut [Wrench],
     tau: &mut [f64],
 ) {
-    let n = segments.len();
+    let n = p.len();
+    let (segments, sin_cos, q, qd) = (&segments[..n], &sin_cos[..n], &q[..n], &qd[..n]);
+    let (wrench, tau) = (&mut wrench[..n], &mut tau[..n]);
+    let qdd = qdd.map(|x| &x[..n]);
     // Forward: velocities and accelerations, the world accelerating at −g (gravity as an
     // inertial force), and each segment's wrench.
-    let mut v = Motion::zero();
-    let mut a = Motion::new(Vec3::zeros(), -gravity);
+    let world = Motion::new(Vec3::zeros(), -gravity);
+    let mut last = (Motion::zero(), world);
     for k in 0..n {
         let seg = &segments[k];
         let placed = Placed::new(seg, sin_cos[k], q[k]);
-        a = placed.motion_from_parent(a);
-        if k == 0 {
-            // From rest: v = S q̇ and v × S q̇ = 0 exactly (equal products cancel).
-            v = add_joint_motion(seg, Motion::zero(), qd[k]);
-        } else {
-            v = add_joint_motion(seg, placed.motion_from_parent(v), qd[k]);
-            a = a.add(cross_joint_motion(seg, v, qd[k]));
-        }
+        let (v, mut a) = match motion.of_parent(p.parent(k), k, last) {
+            None => {
+                // From rest: v = S q̇ and v × S q̇ = 0 exactly (equal products cancel).
+                (
+                    add_joint_motion(seg, Motion::zero(), qd[k]),
+                    placed.motion_from_parent(world),
+                )
+            }
+            Some((vp, ap)) => {
+                let v = add_joint_motion(seg, placed.motion_from_parent(vp), qd[k]);
+                let a = placed
+                    .motion_from_parent(ap)
+                    .add(cross_joint_motion(seg, v, qd[k]));
+                (v, a)
+            }
+        };
         if let Some(x) = qdd {
             a = add_joint_motion(seg, a, x[k]);
         }
+        motion.velocity[k] = v;
+        motion.accel[k] = a;
+        last = (v, a);
         wrench[k] = seg.inertia.newton_euler(v, a);
     }
-    // Backward: the wrench transmitted across each joint, projected on its subspace, then
-    // carried to the parent's frame.
-    let mut total = Wrench::zero();
+    // Backward: the wrench transmitted across each joint (the segment's own plus its
+    // children's, already added), projected on its subspace, then carried to the parent's frame.
     for k in (0..n).rev() {
         let seg = &segments[k];
-        total = total.add(wrench[k]);
-        tau[k] = project(seg, total);
-        if k > 0 {
-            total = Placed::new(seg, sin_cos[k], q[k]).wrench_to_parent(total);
+        tau[k] = project(seg, wrench[k]);
+        if let Some(i) = p.parent(k) {
+            let carried = Placed::new(seg, sin_cos[k], q[k]).wrench_to_parent(wrench[k]);
+            wrench[i] = wrench[i].add(carried);
         }
     }
 }

@@ -6,14 +6,17 @@
 //! wanted (forward dynamics), one kinematic pass serves everything: with every quantity at the
 //! world origin the joint motion subspaces $S_k = (a_k,\ o_k \times a_k)$ need no transforms,
 //! composite inertias are plain sums and
-//! $A_{jk} = S_j^\mathsf{T} \big(\sum_{b \ge k} I_b\big) S_k$ is a dot product. The passes in the
+//! $A_{jk} = S_j^\mathsf{T} \big(\sum_{b \in \nu(k)} I_b\big) S_k$ (the sum over segment $k$'s
+//! subtree $\nu(k)$, $j$ an ancestor of $k$) is a dot product. The passes in the
 //! segments' own frames ([`mass_matrix`](super::mass_matrix), [`rnea`](super::rnea)) need no
 //! placements and are faster when only one of $A$, $c + g$ is wanted; a test checks that the two
 //! agree.
 
+use super::rnea::Motions;
 use super::with_segments;
 use crate::chain::MultibodyChain;
 use crate::kinematics::forward_kinematics_with;
+use crate::linalg::topology::{with_parents, Parents};
 use crate::spatial::{Motion, SpatialInertia, Vec3, Wrench};
 use crate::workspace::Workspace;
 
@@ -41,54 +44,52 @@ pub(crate) fn prepare_world<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Work
 /// The composite-rigid-body pass over the subspaces and world inertias in `ws` (after
 /// [`prepare_world`]).
 pub(crate) fn crba_world(ws: &mut Workspace) {
-    let n = ws.dof;
     let Workspace {
         subspace,
         inertia,
+        composite,
         mass,
+        parents,
+        kernel,
         ..
     } = ws;
-    if n == 6 {
-        // Six explicit steps: each inner loop then has a constant trip count and unrolls.
-        let (s, i, m) = (&subspace[..6], &inertia[..6], &mut mass[..36]);
-        let mut composite = SpatialInertia::zero();
-        crba_column(s, i, m, 5, &mut composite);
-        crba_column(s, i, m, 4, &mut composite);
-        crba_column(s, i, m, 3, &mut composite);
-        crba_column(s, i, m, 2, &mut composite);
-        crba_column(s, i, m, 1, &mut composite);
-        crba_column(s, i, m, 0, &mut composite);
-    } else {
-        let mut composite = SpatialInertia::zero();
-        for k in (0..n).rev() {
-            crba_column(subspace, inertia, mass, k, &mut composite);
-        }
-    }
+    with_parents!(*kernel, parents, |p| crba_world_kernel(
+        p, subspace, inertia, composite, mass
+    ));
 }
 
-/// Column `k` of $A$ (and row `k`, by symmetry): the composite inertia of segments `k..n` moving
-/// with $S_k$, projected on $S_0 \dots S_k$. `composite` holds segments `k + 1..n` on entry
-/// (anything if `k = n − 1`), segments `k..n` on exit.
+/// Column `k` of $A$ for `k = n − 1, …, 0` (and row `k`, by symmetry): the composite inertia
+/// of segment `k`'s subtree moving with $S_k$, projected on $S_k$ and on the subspace of each
+/// ancestor; then the composite is added to the parent's (at the world origin a plain sum).
+/// Entries of unrelated pairs (different branches) are zero.
 #[inline(always)]
-fn crba_column(
+fn crba_world_kernel<P: Parents>(
+    p: P,
     subspace: &[Motion],
     inertia: &[SpatialInertia],
+    composite: &mut [SpatialInertia],
     mass: &mut [f64],
-    k: usize,
-    composite: &mut SpatialInertia,
 ) {
-    let n = subspace.len();
-    // The last segment starts the sum as it is (no `+ 0`, which the compiler must keep).
-    *composite = if k + 1 == n {
-        inertia[k]
-    } else {
-        composite.add(&inertia[k])
-    };
-    let f = composite.mul_motion(subspace[k]);
-    for (j, s) in subspace[..=k].iter().enumerate() {
-        let x = s.dot(f);
-        mass[k * n + j] = x;
-        mass[j * n + k] = x;
+    let n = p.len();
+    let (subspace, inertia) = (&subspace[..n], &inertia[..n]);
+    let (composite, mass) = (&mut composite[..n], &mut mass[..n * n]);
+    if !P::SERIAL {
+        mass.fill(0.0);
+    }
+    composite.copy_from_slice(inertia);
+    for k in (0..n).rev() {
+        let f = composite[k].mul_motion(subspace[k]);
+        mass[k * n + k] = subspace[k].dot(f);
+        let mut up = p.parent(k);
+        while let Some(j) = up {
+            let x = subspace[j].dot(f);
+            mass[k * n + j] = x;
+            mass[j * n + k] = x;
+            up = p.parent(j);
+        }
+        if let Some(i) = p.parent(k) {
+            composite[i] = composite[i].add(&composite[k]);
+        }
     }
 }
 
@@ -105,49 +106,60 @@ pub(crate) fn nonlinear_effects_world<C: MultibodyChain + ?Sized>(
         inertia,
         wrench,
         bias,
+        velocity,
+        accel,
+        parents,
+        kernel,
         ..
     } = ws;
-    let n = bias.len();
-    // The excavator's size gets its own instance, fully unrolled (the size is a constant there).
-    if n == 6 {
-        let (s, i, w) = (&subspace[..6], &inertia[..6], &mut wrench[..6]);
-        nle_kernel(s, i, w, &qd[..6], gravity, &mut bias[..6]);
-    } else {
-        nle_kernel(subspace, inertia, wrench, qd, gravity, bias);
-    }
+    let motion = Motions { velocity, accel };
+    with_parents!(*kernel, parents, |p| nle_kernel(
+        p, subspace, inertia, motion, wrench, qd, gravity, bias
+    ));
 }
 
 /// The two Newton–Euler sweeps over the segments, from rest at $\ddot q = 0$.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn nle_kernel(
+fn nle_kernel<P: Parents>(
+    p: P,
     subspace: &[Motion],
     inertia: &[SpatialInertia],
+    motion: Motions<'_>,
     wrench: &mut [Wrench],
     qd: &[f64],
     gravity: Vec3,
     tau: &mut [f64],
 ) {
-    let n = tau.len();
-    // Forward: velocities and accelerations, base accelerating at −g (gravity as an inertial
-    // force), and each segment's wrench. At the world origin a segment's subspace changes at
-    // the rate v × S, so a_k = a_{k−1} + v_k × S_k q̇_k.
-    let mut v = Motion::zero();
-    let mut a = Motion::new(Vec3::zeros(), -gravity);
+    let n = p.len();
+    let (subspace, inertia, qd) = (&subspace[..n], &inertia[..n], &qd[..n]);
+    let (wrench, tau) = (&mut wrench[..n], &mut tau[..n]);
+    // Forward: velocities and accelerations, the world accelerating at −g (gravity as an
+    // inertial force), and each segment's wrench. At the world origin a segment's subspace
+    // changes at the rate v × S, so a_k = a_λ(k) + v_k × S_k q̇_k.
+    let world = Motion::new(Vec3::zeros(), -gravity);
+    let mut last = (Motion::zero(), world);
     for k in 0..n {
         let sqd = subspace[k].scale(qd[k]);
-        if k == 0 {
+        let (v, a) = match motion.of_parent(p.parent(k), k, last) {
             // From rest: v = S q̇ and v × S q̇ = 0 exactly (equal products cancel).
-            v = sqd;
-        } else {
-            v = v.add(sqd);
-            a = a.add(v.cross(sqd));
-        }
+            None => (sqd, world),
+            Some((vp, ap)) => {
+                let v = vp.add(sqd);
+                (v, ap.add(v.cross(sqd)))
+            }
+        };
+        motion.velocity[k] = v;
+        motion.accel[k] = a;
+        last = (v, a);
         wrench[k] = inertia[k].newton_euler(v, a);
     }
-    // Backward: the wrench transmitted across each joint, projected on its subspace.
-    let mut total = Wrench::zero();
+    // Backward: the wrench transmitted across each joint (its subtree's), projected on its
+    // subspace and added to the parent's.
     for k in (0..n).rev() {
-        total = total.add(wrench[k]);
-        tau[k] = subspace[k].dot(total);
+        tau[k] = subspace[k].dot(wrench[k]);
+        if let Some(i) = p.parent(k) {
+            wrench[i] = wrench[i].add(wrench[k]);
+        }
     }
 }

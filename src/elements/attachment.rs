@@ -76,8 +76,9 @@ impl Attachment {
         }
     }
 
-    /// The number $m$ of coordinates that move the point: those of the joints of its frame and
-    /// upstream, `0..m` (coordinates are numbered in frame order); 0 for the ground.
+    /// The number $m$ such that the coordinates that move the point (those of the joints on the
+    /// path from the world to its frame) lie in `0..m` (coordinates are numbered parents
+    /// first); 0 for the ground.
     #[inline(always)]
     pub(crate) fn coordinates_through(&self, ws: &Workspace) -> usize {
         self.segment(ws).map_or(0, |k| k + 1)
@@ -103,7 +104,7 @@ impl Attachment {
         add: impl FnMut(usize, f64),
     ) {
         if self.frame.is_some() {
-            add_projected_point_jacobian(ws, coords, p, project, add);
+            add_projected_point_jacobian(ws, coords, self.segment(ws), p, project, add);
         }
     }
 

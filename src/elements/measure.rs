@@ -18,18 +18,21 @@
 //!    \frac{J_{d,i}\cdot J_{d,j} - (u\cdot J_{d,i})(u \cdot J_{d,j})}{l} + u \cdot H_{d,ij}. $$
 //!
 //! **Which coordinates a measure depends on.** The height of a point of frame $f$ depends only
-//! on the coordinates of the joints of frames $0..=f$, and a coordinate spring only on its own
-//! coordinate. The distance of a point of frame $a$ and a point of frame $b \ge a$ depends only
-//! on the relative placement of the two frames, that is on the coordinates of the joints of
-//! frames $a+1..=b$ (all of them for a ground point, "frame $-1$"): a joint upstream of both
-//! moves the two points rigidly together and leaves $l$ unchanged for every $q$. So $\nabla l$
+//! on the coordinates of the joints on the path from the world to $f$, and a coordinate spring
+//! only on its own coordinate. The distance of a point of frame $a$ and a point of frame $b$
+//! depends only on the relative placement of the two frames, that is on the coordinates of the
+//! joints on the paths from either frame up to their lowest common ancestor (all of them for a
+//! ground point): a joint upstream of both moves the two points rigidly together and leaves $l$
+//! unchanged for every $q$. So $\nabla l$
 //! and $\nabla^2 l$ vanish *identically* on the rows and columns of the common-ancestor
 //! coordinates (to first order: $u \cdot (\omega_k \times d) = 0$ since $d = l u$), and for the
-//! others the shallower point does not move, $\partial l / \partial q_k = u \cdot J_{b,k}$. The
-//! elements therefore evaluate gradient, Hessian, force and damping only on that contiguous range
-//! of coordinates (coordinates are numbered in frame order): the force of a cylinder between
-//! adjacent bodies touches one coordinate instead of all of them, and the exact zeros are not
-//! left to the rounding of $u \cdot J_b - u \cdot J_a$.
+//! others only one of the points moves ($\partial l / \partial q_k = u \cdot J_{b,k}$ or
+//! $-u \cdot J_{a,k}$; in a serial chain it is always the deeper one). The elements therefore
+//! evaluate gradient, Hessian, force and damping only on the range of coordinates from the
+//! first below the common ancestor to the deeper segment ([`relative_coordinates`]; coordinates
+//! are numbered parents first), with the Jacobian column of a coordinate on another branch
+//! zero: the force of a cylinder between adjacent bodies touches one coordinate instead of all
+//! of them, and the exact zeros are not left to the rounding of $u \cdot J_b - u \cdot J_a$.
 
 use super::{Attachment, ElementScratch};
 use crate::chain::MultibodyChain;
@@ -58,45 +61,92 @@ pub(crate) struct Measured {
     pub(crate) rate: f64,
 }
 
-/// `s.grad[k] = project(∂p/∂q_k)` for the coordinates `coords` (which become `s.coords`) of the
-/// point `at` at world position `p`; returns $\sum_k$ `s.grad[k] qd[k]` for [`Need::Rate`]
+/// A point as the gradients see it: the segment that carries it (`None`: the ground or a frame
+/// no joint moves), its world position and the sign its Jacobian enters with.
+#[derive(Clone, Copy)]
+pub(crate) struct Side {
+    segment: Option<usize>,
+    p: Vec3,
+    sign: f64,
+}
+
+/// `s.grad[k]` $= \sum$ `sign · project(∂p/∂q_k)` over the two sides, for the coordinates
+/// `coords` (which become `s.coords`); returns $\sum_k$ `s.grad[k] qd[k]` for [`Need::Rate`]
 /// (else 0). The Jacobian column of coordinate $k$ at the world point $p$ is its motion subspace
 /// taken at the point, $\omega_k \times p + v_k$ (see
-/// [`add_projected_point_jacobian`](crate::kinematics::add_projected_point_jacobian)); the
-/// loops run over equal-length slices, so they carry no index checks.
+/// [`add_projected_point_jacobian`](crate::kinematics::add_projected_point_jacobian)), where
+/// $q_k$ moves the point's segment, and zero where it does not (another branch of the tree).
 #[inline(always)]
 fn projected_row(
     ws: &Workspace,
-    at: &Attachment,
+    sides: [Side; 2],
     coords: Range<usize>,
-    p: Vec3,
     project: impl Fn(Vec3) -> f64,
     need: Need<'_>,
     s: &mut ElementScratch,
 ) -> f64 {
     s.coords = coords.clone();
-    if at.frame.is_none() {
-        // The ground: no coordinate moves it.
-        return 0.0;
-    }
     let subspace = &ws.subspace[coords.clone()];
     let grad = &mut s.grad[coords.clone()];
+    let column = |k: usize, sk: &crate::spatial::Motion| {
+        sides.iter().fold(0.0, |g, side| {
+            if side.sign != 0.0 && ws.moves_segment(k, side.segment) {
+                g + side.sign * project(sk.at_point(side.p))
+            } else {
+                g
+            }
+        })
+    };
     match need {
         Need::Rate(qd) => {
             let mut rate = 0.0;
-            for ((g, sk), x) in grad.iter_mut().zip(subspace).zip(&qd[coords]) {
-                *g = project(sk.at_point(p));
+            for ((k, (g, sk)), x) in coords
+                .clone()
+                .zip(grad.iter_mut().zip(subspace))
+                .zip(&qd[coords])
+            {
+                *g = column(k, sk);
                 rate += *g * x;
             }
             rate
         }
         Need::Gradient | Need::Hessian => {
-            for (g, sk) in grad.iter_mut().zip(subspace) {
-                *g = project(sk.at_point(p));
+            for (k, (g, sk)) in coords.zip(grad.iter_mut().zip(subspace)) {
+                *g = column(k, sk);
             }
             0.0
         }
     }
+}
+
+/// The coordinates that change the relative placement of segments `a` and `b` (`None`: the
+/// world) lie in the returned range: those on the paths from either segment up to their lowest
+/// common ancestor (exclusive). Coordinates above the common ancestor move both points rigidly
+/// together; in the range, a coordinate moves at most one of the two segments (every
+/// descendant of the ancestor is numbered after it).
+#[inline(always)]
+pub(crate) fn relative_coordinates(
+    ws: &Workspace,
+    a: Option<usize>,
+    b: Option<usize>,
+) -> Range<usize> {
+    let end = a.max(b).map_or(0, |k| k + 1);
+    // Walk the deeper-numbered side up until the two meet (`None`, the world, sorts first);
+    // the last coordinate left on either path is the smallest of the range.
+    let (mut x, mut y) = (a, b);
+    let mut start = end;
+    while x != y {
+        if x > y {
+            let k = x.expect("x > y, so x is a coordinate");
+            start = start.min(k);
+            x = ws.parents[k];
+        } else {
+            let k = y.expect("y > x, so y is a coordinate");
+            start = start.min(k);
+            y = ws.parents[k];
+        }
+    }
+    start..end
 }
 
 /// Whether two points whose squared distance is `l2` coincide to rounding: $l \le 10^{-12}$
@@ -142,16 +192,24 @@ pub(crate) fn distance<C: MultibodyChain + ?Sized>(
         return Err(coinciding(name, l2.sqrt()));
     }
     let l = l2.sqrt();
-    // ∇l = uᵀ (J_b − J_a), nonzero only after the common ancestor, where the shallower point
-    // (the ground sorts first: `None < Some`) does not move: one projected row of the deeper one.
+    // ∇l = uᵀ (J_b − J_a), nonzero only below the common ancestor, where each coordinate moves
+    // one of the two points (in a serial chain: the deeper one).
     let u = d.scale(1.0 / l);
-    let rate = if b.frame >= a.frame {
-        let coords = a.coordinates_through(ws)..b.coordinates_through(ws);
-        projected_row(ws, b, coords, pb, |c| c.dot(u), need, s)
-    } else {
-        let coords = b.coordinates_through(ws)..a.coordinates_through(ws);
-        projected_row(ws, a, coords, pa, |c| -c.dot(u), need, s)
-    };
+    let (sa, sb) = (a.segment(ws), b.segment(ws));
+    let sides = [
+        Side {
+            segment: sa,
+            p: pa,
+            sign: -1.0,
+        },
+        Side {
+            segment: sb,
+            p: pb,
+            sign: 1.0,
+        },
+    ];
+    let coords = relative_coordinates(ws, sa, sb);
+    let rate = projected_row(ws, sides, coords, |c| c.dot(u), need, s);
     if let Need::Hessian = need {
         distance_hessian(chain, ws, a, b, u, l, s);
     }
@@ -200,7 +258,19 @@ pub(crate) fn height<C: MultibodyChain + ?Sized>(
 ) -> Measured {
     // ∇z = the vertical row of the point Jacobian, projected without forming the other rows.
     let p = a.position(ws);
-    let rate = projected_row(ws, a, 0..a.coordinates_through(ws), p, |c| c.z, need, s);
+    let seg = a.segment(ws);
+    let side = Side {
+        segment: seg,
+        p,
+        sign: 1.0,
+    };
+    let none = Side {
+        segment: None,
+        p,
+        sign: 0.0,
+    };
+    let coords = relative_coordinates(ws, None, seg);
+    let rate = projected_row(ws, [side, none], coords, |c| c.z, need, s);
     if let Need::Hessian = need {
         let n = s.dof;
         a.hessian(chain, ws, &mut s.hess_a);

@@ -109,8 +109,8 @@ impl ForcePlan {
                 match self.supports.iter_mut().find(|g| g.frame == frame) {
                     Some(g) => g.add(point, law),
                     None => {
-                        let coordinates = segments_of_frames(chain)[frame].map_or(0, |k| k + 1);
-                        let mut g = SupportGroup::new(frame, coordinates);
+                        let segment = segments_of_frames(chain)[frame];
+                        let mut g = SupportGroup::new(frame, segment);
                         g.add(point, law);
                         self.supports.push(g);
                     }
@@ -199,8 +199,9 @@ struct HingeDistance {
     /// sum of the lengths of the fixed offsets from the near frame to the far one (the
     /// intermediate origins the placements pass through).
     extent: f64,
-    /// The stroke margin per metre of size, $64\,\varepsilon\,(D + 2)$ with $D$ the far
-    /// frame's index in the chain (about the compositions its placement has gone through).
+    /// The stroke margin per metre of size, $64\,\varepsilon\,(D + 2)$ with $D$ a bound on
+    /// the far frame's depth in the tree (about the compositions its placement has gone
+    /// through).
     margin_per_metre: f64,
     law: SpringLaw,
     /// The cylinder's stroke $\lbrack l_{\min}, l_{\max}\rbrack$; $\lbrack -\infty, \infty\rbrack$
@@ -223,30 +224,41 @@ impl HingeDistance {
         // The ground sorts first (`None < Some`), as in `measure::distance`.
         let (near, far) = if seg(&b) >= seg(&a) { (a, b) } else { (b, a) };
         let coordinate = seg(&far)?;
-        if seg(&near) != coordinate.checked_sub(1) {
-            return None;
-        }
         let joint_frame = chain.frame_of_coordinate(coordinate)?;
         let joint = chain.joint(joint_frame);
         if joint.kind != JointKind::Revolute {
             return None;
         }
-        // The joint frame before its rotation, in the near point's frame (the world for the
-        // ground): the fixed offsets from there, every joint between them fixed.
-        let first = near.frame.map_or(0, |f| f + 1);
-        let pre = (first..=joint_frame).fold(Transform::identity(), |t, i| {
-            t.compose(chain.parent_t_joint(i))
-        });
-        // The far point in the joint's frame (after its rotation).
+        // The frames from the near point's frame (exclusive; the world for the ground) down to
+        // the joint frame, and from the joint frame (exclusive) down to the far point's frame:
+        // every joint on both paths but the hinge's own must be fixed.
+        let pre_path = fixed_path_down(chain, near.frame, joint_frame)?;
         let far_frame = far.frame?;
-        let b = (joint_frame + 1..=far_frame)
-            .fold(Transform::identity(), |t, i| {
+        let post_path = fixed_path_down(chain, Some(joint_frame), far_frame)?;
+        let (_, above) = pre_path.split_last()?;
+        if above
+            .iter()
+            .chain(&post_path)
+            .any(|&i| chain.joint(i).is_moving())
+        {
+            return None;
+        }
+        // The joint frame before its rotation, in the near point's frame: the fixed offsets.
+        let compose = |path: &[usize]| {
+            path.iter().fold(Transform::identity(), |t, &i| {
                 t.compose(chain.parent_t_joint(i))
             })
-            .transform_point(far.point);
-        let offsets: f64 = (first..=far_frame)
-            .map(|i| chain.parent_t_joint(i).translation.norm())
+        };
+        let pre = compose(&pre_path);
+        // The far point in the joint's frame (after its rotation).
+        let b = compose(&post_path).transform_point(far.point);
+        let offsets: f64 = pre_path
+            .iter()
+            .chain(&post_path)
+            .map(|&i| chain.parent_t_joint(i).translation.norm())
             .sum();
+        // The number of frames above the far one (its index, in a serial chain).
+        let depth = core::iter::successors(chain.parent(far_frame), |&i| chain.parent(i)).count();
         let e = joint.axis;
         let exb = e.cross(b);
         let ee_b = e.cross(exb);
@@ -264,7 +276,7 @@ impl HingeDistance {
             v,
             near_frame: near.frame,
             extent: reach + offsets,
-            margin_per_metre: 64.0 * f64::EPSILON * (far_frame as f64 + 2.0),
+            margin_per_metre: 64.0 * f64::EPSILON * (depth as f64 + 2.0),
             law,
             stroke,
         })
@@ -312,13 +324,32 @@ impl HingeDistance {
     }
 }
 
+/// The frames on the path down from `top` (exclusive; `None`: the world) to `bottom`
+/// (inclusive), top first (empty if `top` is `bottom`); `None` if `top` is not an ancestor of
+/// `bottom`.
+fn fixed_path_down<C: MultibodyChain + ?Sized>(
+    chain: &C,
+    top: Option<usize>,
+    bottom: usize,
+) -> Option<Vec<usize>> {
+    let mut path = Vec::new();
+    let mut at = Some(bottom);
+    while at != top {
+        let i = at?;
+        path.push(i);
+        at = chain.parent(i);
+    }
+    path.reverse();
+    Some(path)
+}
+
 /// The supports of one frame as one elastic foundation: the stiffness and damping moments
 /// of their points (frame coordinates, see the [module documentation](self)).
 #[derive(Debug, Clone)]
 struct SupportGroup {
     frame: usize,
-    /// The coordinates that move the frame: `0..coordinates`.
-    coordinates: usize,
+    /// The segment that carries the frame (`None`: no joint moves it).
+    segment: Option<usize>,
     /// $\sum k_i$, $\sum k_i p_i$, $\sum k_i p_i p_i^\mathsf{T}$.
     stiffness: Moments,
     /// $\sum c_i$, $\sum c_i p_i$, $\sum c_i p_i p_i^\mathsf{T}$.
@@ -363,10 +394,10 @@ impl Moments {
 }
 
 impl SupportGroup {
-    fn new(frame: usize, coordinates: usize) -> Self {
+    fn new(frame: usize, segment: Option<usize>) -> Self {
         SupportGroup {
             frame,
-            coordinates,
+            segment,
             stiffness: Moments::zero(),
             damping: Moments::zero(),
             free: (0.0, Vec3::zeros()),
@@ -384,16 +415,20 @@ impl SupportGroup {
     /// overflow where the supports one by one do not: the caller then evaluates those).
     #[inline(always)]
     fn add_forces(&self, ws: &Workspace, qd: &[f64], f: &mut [f64]) -> bool {
-        let m = self.coordinates;
+        let m = self.segment.map_or(0, |k| k + 1);
         let (subspace, qd) = (&ws.subspace[..m], &qd[..m]);
+        let moves = |k: usize| ws.moves_segment(k, self.segment);
         let placement = &ws.world_t_frame[self.frame];
         let [r1, r2, r3] = placement.rotation.m.map(Vec3::from_array);
         let o = placement.translation;
-        // The frame's twist, then the rate of a height as an affine function of the point.
+        // The frame's twist (over the coordinates that move it), then the rate of a height as
+        // an affine function of the point.
         let twist = subspace
             .iter()
             .zip(qd)
-            .fold(Motion::zero(), |v, (s, x)| v.add(s.scale(*x)));
+            .enumerate()
+            .filter(|&(k, _)| moves(k))
+            .fold(Motion::zero(), |v, (_, (s, x))| v.add(s.scale(*x)));
         let (wx, wy) = (twist.ang.x, twist.ang.y);
         let rate_row = r2.scale(wx) - r1.scale(wy);
         let rate_0 = twist.lin.z + wx * o.y - wy * o.x;
@@ -405,8 +440,10 @@ impl SupportGroup {
         // P = Σ μ_i p_i (world), its horizontal components.
         let px = r1.dot(moment) + total * o.x;
         let py = r2.dot(moment) + total * o.y;
-        for (fj, s) in f[..m].iter_mut().zip(subspace) {
-            *fj -= s.ang.x * py - s.ang.y * px + s.lin.z * total;
+        for (k, (fj, s)) in f[..m].iter_mut().zip(subspace).enumerate() {
+            if moves(k) {
+                *fj -= s.ang.x * py - s.ang.y * px + s.lin.z * total;
+            }
         }
         f[..m].iter().all(|x| x.is_finite())
     }

@@ -3,17 +3,17 @@
 //! Every joint's motion subspace is written at the world origin in world axes: for a joint with
 //! world axis $a$ through the frame origin $o$,
 //! $S = (a,\ o \times a)$ (revolute) or $S = (0,\ a)$ (prismatic). Spatial velocities and
-//! accelerations then accumulate along the chain (parents first) as
+//! accelerations then accumulate down the tree (parents first) as
 //!
-//! $$ V_i = V_{i-1} + S_i \dot q_i, \qquad
-//!    \dot V_i = \dot V_{i-1} + S_i \ddot q_i + V_i \times S_i \dot q_i, $$
+//! $$ V_i = V_{\lambda(i)} + S_i \dot q_i, \qquad
+//!    \dot V_i = \dot V_{\lambda(i)} + S_i \ddot q_i + V_i \times S_i \dot q_i, $$
 //!
 //! since a vector fixed in body $i$ changes at the rate $\dot S_i = V_i \times S_i$. With
 //! $\ddot q = 0$ the acceleration is the bias term: for a point $p$ fixed in frame $f$,
 //! $\dot J_v \dot q = \dot v + \dot\omega \times p + \omega \times (v + \omega \times p)$, and
 //! $\dot J_\omega \dot q = \dot\omega_f$.
 
-use super::forward::check_workspace;
+use super::forward::{check_workspace, coordinate_moving};
 use crate::chain::{JointKind, MultibodyChain};
 use crate::error::{check_finite_slice, Error, Result};
 use crate::spatial::{Motion, Vec3};
@@ -47,7 +47,7 @@ fn bias_motion<C: MultibodyChain + ?Sized>(
 ) -> (Motion, Motion) {
     let (mut v, mut a) = (Motion::zero(), Motion::zero());
     for j in 0..=frame {
-        if let Some(k) = ws.coordinate[j] {
+        if let Some(k) = coordinate_moving(ws, j, frame) {
             let s = joint_subspace(
                 chain.joint(j).kind,
                 ws.axis_world[j],

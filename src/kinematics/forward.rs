@@ -21,6 +21,7 @@ pub fn frame_transforms<T: Float, C: MultibodyChain + ?Sized>(
 ) {
     let n = out.len().min(chain.n_frames());
     chain_placements(
+        |i| chain.parent(i),
         |i| chain.joint(i),
         |i| chain.parent_t_joint(i).cast::<T>(),
         q,
@@ -28,18 +29,20 @@ pub fn frame_transforms<T: Float, C: MultibodyChain + ?Sized>(
     );
 }
 
-/// The recursion of [`frame_transforms`] on any description of the frames: frame `i` has joint
-/// `joint(i)` placed at `offset(i)` in its parent; writes `out.len()` placements.
+/// The recursion of [`frame_transforms`] on any description of the frames: frame `i` has
+/// parent `parent(i) < i` (`None`: the world) and joint `joint(i)` placed at `offset(i)` in it;
+/// writes `out.len()` placements.
 pub(crate) fn chain_placements<'a, T: Float>(
+    parent: impl Fn(usize) -> Option<usize>,
     joint: impl Fn(usize) -> &'a Joint,
     offset: impl Fn(usize) -> Transform<T>,
     q: &[T],
     out: &mut [Transform<T>],
 ) {
     let mut k = 0;
-    let mut world_t_parent = Transform::<T>::identity();
-    for (i, slot) in out.iter_mut().enumerate() {
+    for i in 0..out.len() {
         let joint = joint(i);
+        let world_t_parent = parent(i).map_or(Transform::<T>::identity(), |p| out[p]);
         let before = world_t_parent.compose(&offset(i));
         let world_t_i = if joint.is_moving() {
             let m = joint.motion(q[k]);
@@ -48,8 +51,7 @@ pub(crate) fn chain_placements<'a, T: Float>(
         } else {
             before
         };
-        *slot = world_t_i;
-        world_t_parent = world_t_i;
+        out[i] = world_t_i;
     }
 }
 
@@ -101,20 +103,22 @@ pub(crate) fn forward_kinematics_with<C: MultibodyChain + ?Sized>(
     } = ws;
     let mut placement = Placement::identity();
     let mut k = 0;
-    for (i, ((t, a), c)) in world_t_frame
-        .iter_mut()
-        .zip(axis_world.iter_mut())
-        .zip(coordinate.iter())
-        .enumerate()
-    {
+    for i in 0..world_t_frame.len() {
+        // A serial step starts from the placement just formed, in registers; a branch starts
+        // from its parent's stored placement (or the world).
+        match chain.parent(i) {
+            Some(p) if p + 1 == i => {}
+            Some(p) => placement = Placement::from_transform(&world_t_frame[p]),
+            None => placement = Placement::identity(),
+        }
         let axis = frame_step(chain, i, &mut placement, q, sin_cos, &mut k);
         let world_t_i = placement.to_transform();
-        if let Some(k) = *c {
+        if let Some(k) = coordinate[i] {
             subspace[k] = joint_subspace(chain.joint(i).kind, axis, world_t_i.translation);
             at_coordinate(k, &world_t_i);
         }
-        *a = axis;
-        *t = world_t_i;
+        axis_world[i] = axis;
+        world_t_frame[i] = world_t_i;
     }
 }
 
@@ -140,6 +144,16 @@ impl Placement {
         Placement {
             cols: [Vec3::unit_x(), Vec3::unit_y(), Vec3::unit_z()],
             origin: Vec3::zeros(),
+        }
+    }
+
+    /// The placement `t`.
+    #[inline(always)]
+    pub(crate) fn from_transform(t: &Transform) -> Self {
+        let r = &t.rotation.m;
+        Placement {
+            cols: [0, 1, 2].map(|j| Vec3::new(r[0][j], r[1][j], r[2][j])),
+            origin: t.translation,
         }
     }
 
@@ -268,17 +282,27 @@ pub fn point_position(ws: &Workspace, frame: usize, p_local: Vec3) -> Vec3 {
     ws.world_t_frame[frame].transform_point(p_local)
 }
 
-/// Column `k` of the translational Jacobian at the world point `p` for the joint of frame `j`:
-/// `Some((k, ∂p/∂q_k))`, or `None` for a fixed joint. Uses the placements of the last
-/// [`forward_kinematics`]; the one formula behind [`point_jacobian`] and [`point_velocity`].
+/// The coordinate of frame `j`'s joint if that joint moves frame `frame` (it lies on the path
+/// from the world to the frame), `None` otherwise (a fixed joint, or another branch).
+#[inline(always)]
+pub(crate) fn coordinate_moving(ws: &Workspace, j: usize, frame: usize) -> Option<usize> {
+    let k = ws.coordinate[j]?;
+    ws.moves_segment(k, ws.segment_of_frame[frame]).then_some(k)
+}
+
+/// Column `k` of the translational Jacobian at the world point `p` of frame `frame` for the
+/// joint of frame `j`: `Some((k, ∂p/∂q_k))`, or `None` for a joint that does not move the
+/// point. Uses the placements of the last [`forward_kinematics`]; the one formula behind
+/// [`point_jacobian`] and [`point_velocity`].
 #[inline(always)]
 fn jacobian_column<C: MultibodyChain + ?Sized>(
     chain: &C,
     ws: &Workspace,
     j: usize,
+    frame: usize,
     p: Vec3,
 ) -> Option<(usize, Vec3)> {
-    let k = ws.coordinate[j]?;
+    let k = coordinate_moving(ws, j, frame)?;
     let a = ws.axis_world[j];
     match chain.joint(j).kind {
         JointKind::Revolute => Some((k, a.cross(p - ws.world_t_frame[j].translation))),
@@ -304,15 +328,15 @@ pub fn point_jacobian<C: MultibodyChain + ?Sized>(
     let p = point_position(ws, frame, p_local);
     jv.fill(Vec3::zeros());
     for j in 0..=frame {
-        if let Some((k, col)) = jacobian_column(chain, ws, j, p) {
+        if let Some((k, col)) = jacobian_column(chain, ws, j, frame, p) {
             jv[k] = col;
         }
     }
     p
 }
 
-/// `add(k, project(∂p/∂q_k))` for the coordinates `k` in `coords`, in increasing order, for a
-/// world point `p` of a frame whose upstream joints (its own included) carry those coordinates:
+/// `add(k, project(∂p/∂q_k))` for the coordinates `k` in `coords` that move segment `segment`
+/// (see [`Workspace`]'s ancestry), in increasing order, for a world point `p` of that segment:
 /// a projection of the point's translational Jacobian (for example its vertical row `|c| c.z`, a
 /// line's direction `|c| c.dot(u)`, or a force's generalized force $J_v^\mathsf{T} F$ with
 /// `|c| c.dot(f)`) without storing the 3×n Jacobian. `p` is the point's world position from the
@@ -320,12 +344,7 @@ pub fn point_jacobian<C: MultibodyChain + ?Sized>(
 /// $S_k = (\omega_k, v_k)$ it reads: the Jacobian column is the subspace taken at the point,
 /// $\omega_k \times p + v_k$ (`Motion::at_point`; for a revolute joint $a \times (p - o)$, as in
 /// [`point_jacobian`]), with no branch on the joint kind; inlined, the components a projection
-/// does not read are never computed.
-///
-/// Coordinates are numbered in frame order, so the joints of frames `0..=f` carry the
-/// coordinates `0..m` for some `m`: the whole row of a point of frame `f` is `coords = 0..m`, and
-/// a shorter range starting after a common ancestor serves the elements whose other end cancels
-/// the rest (see `elements/measure.rs`).
+/// does not read are never computed. Coordinates on other branches of the tree are skipped.
 ///
 /// # Panics
 /// If `coords` goes beyond `dof`.
@@ -333,12 +352,15 @@ pub fn point_jacobian<C: MultibodyChain + ?Sized>(
 pub(crate) fn add_projected_point_jacobian(
     ws: &Workspace,
     coords: core::ops::Range<usize>,
+    segment: Option<usize>,
     p: Vec3,
     project: impl Fn(Vec3) -> f64,
     mut add: impl FnMut(usize, f64),
 ) {
     for (k, s) in coords.clone().zip(&ws.subspace[coords]) {
-        add(k, project(s.at_point(p)));
+        if ws.moves_segment(k, segment) {
+            add(k, project(s.at_point(p)));
+        }
     }
 }
 
@@ -359,7 +381,9 @@ pub fn frame_jacobian<C: MultibodyChain + ?Sized>(
     let p = point_jacobian(chain, ws, frame, p_local, jv);
     jw.fill(Vec3::zeros());
     for j in 0..=frame {
-        if let (Some(k), JointKind::Revolute) = (ws.coordinate[j], chain.joint(j).kind) {
+        if let (Some(k), JointKind::Revolute) =
+            (coordinate_moving(ws, j, frame), chain.joint(j).kind)
+        {
             jw[k] = ws.axis_world[j];
         }
     }
@@ -382,7 +406,7 @@ pub fn point_velocity<C: MultibodyChain + ?Sized>(
     let p = point_position(ws, frame, p_local);
     let mut v = Vec3::zeros();
     for j in 0..=frame {
-        if let Some((k, col)) = jacobian_column(chain, ws, j, p) {
+        if let Some((k, col)) = jacobian_column(chain, ws, j, frame, p) {
             v += col.scale(qd[k]);
         }
     }

@@ -1,8 +1,9 @@
 //! Exact second derivatives of a point fixed in a frame.
 //!
-//! For a point $p$ fixed in frame $f$, the Jacobian column of coordinate $j$ (frame $j \le f$, world
+//! For a point $p$ fixed in frame $f$, the Jacobian column of coordinate $j$ (frame $j$ on the path
+//! from the world to $f$, world
 //! axis $a_j$, origin $o_j$) is $J_j = a_j \times (p - o_j)$ (revolute) or $J_j = a_j$ (prismatic).
-//! A joint $i$ upstream of (or equal to) $j$ moves $a_j$, $o_j$ and $p$ rigidly. A revolute $i$
+//! A joint $i$ upstream of (or equal to) $j$ (an ancestor) moves $a_j$, $o_j$ and $p$ rigidly. A revolute $i$
 //! turns every vector downstream of it: $\partial a_j/\partial q_i = a_i \times a_j$ and
 //! $\partial (p - o_j)/\partial q_i = a_i \times (p - o_j)$, so by the Jacobi identity
 //!
@@ -12,10 +13,10 @@
 //!
 //! while a prismatic $i$ translates $o_j$ and $p$ together and leaves $a_j$ alone, so the term
 //! vanishes. The Hessian is symmetric (mixed partials commute), which fills the pairs with $i$
-//! downstream of $j$; entries of joints after $f$ are zero.
+//! downstream of $j$; entries of joints not on the path to $f$ are zero.
 
 use crate::chain::{JointKind, MultibodyChain};
-use crate::kinematics::point_position;
+use crate::kinematics::{coordinate_moving, point_position};
 use crate::spatial::Vec3;
 use crate::workspace::Workspace;
 
@@ -38,7 +39,9 @@ pub fn point_hessian<C: MultibodyChain + ?Sized>(
     let p = point_position(ws, frame, p_local);
     h.fill(Vec3::zeros());
     for j in 0..=frame {
-        let Some(kj) = ws.coordinate[j] else { continue };
+        let Some(kj) = coordinate_moving(ws, j, frame) else {
+            continue;
+        };
         let aj = ws.axis_world[j];
         let col_j = match chain.joint(j).kind {
             JointKind::Revolute => aj.cross(p - ws.world_t_frame[j].translation),
@@ -46,7 +49,9 @@ pub fn point_hessian<C: MultibodyChain + ?Sized>(
             JointKind::Fixed => continue,
         };
         for i in 0..=j {
-            let Some(ki) = ws.coordinate[i] else { continue };
+            let Some(ki) = coordinate_moving(ws, i, j) else {
+                continue;
+            };
             if chain.joint(i).kind != JointKind::Revolute {
                 continue;
             }

@@ -23,7 +23,7 @@ mod point_motion;
 pub use acceleration::{frame_angular_motion, point_acceleration_bias};
 pub(crate) use forward::{
     add_projected_point_jacobian, chain_placements, check_workspace, check_workspace_and_q,
-    forward_kinematics_with, joint_sin_cos,
+    coordinate_moving, forward_kinematics_with, joint_sin_cos,
 };
 
 pub use forward::{

@@ -6,11 +6,12 @@
 
 mod cholesky;
 mod complex_lu;
-mod ldlt;
+mod ltdl;
+pub(crate) mod topology;
 
 pub use cholesky::{cholesky_factor_in_place, cholesky_solve_in_place};
 pub use complex_lu::{complex_lu_factor_in_place, complex_lu_solve_in_place};
-pub(crate) use ldlt::{ldlt_factor_into, ldlt_solve_in_place};
+pub(crate) use ltdl::{ltdl_factor_in_place, ltdl_solve_in_place};
 
 /// The SPD test matrix $A = G G^\mathsf{T} + n I$ (column-major, entries O(n)) from a fixed
 /// pseudo-random $G$, for the factorization tests.

@@ -271,6 +271,7 @@ impl<T: Float> ExcavatorGeometry<T> {
     fn placements<V: Float>(&self, q: &[V; 6], lift: &impl Fn(T) -> V) -> [Transform<V>; 7] {
         let mut out = [Transform::<V>::identity(); 7];
         chain_placements(
+            |i| i.checked_sub(1),
             |i| &self.joints[i],
             |i| {
                 let o = &self.offsets[i];

@@ -1,7 +1,7 @@
 //! Independent reference computations shared by the integration tests.
 #![allow(dead_code)]
 
-use excavator_dynamics::chain::{MultibodyChain, SerialChain};
+use excavator_dynamics::chain::MultibodyChain;
 use excavator_dynamics::kinematics::{forward_kinematics, frame_jacobian};
 use excavator_dynamics::spatial::{Mat3, Vec3};
 use excavator_dynamics::Workspace;
@@ -10,7 +10,7 @@ use excavator_dynamics::Workspace;
 /// `A = Σ_b m_b J_vᵀ J_v + J_ωᵀ R I_b Rᵀ J_ω` from the body Jacobians at the mass centres
 /// (column-major). Shares only the forward kinematics and Jacobians with the library, not its
 /// spatial-inertia code.
-pub fn energy_assembly_mass_matrix(chain: &SerialChain, q: &[f64]) -> Vec<f64> {
+pub fn energy_assembly_mass_matrix<C: MultibodyChain>(chain: &C, q: &[f64]) -> Vec<f64> {
     let n = chain.dof();
     let mut ws = Workspace::new(chain);
     forward_kinematics(chain, &mut ws, q).unwrap();
