@@ -83,7 +83,7 @@ fn crba_kernel<P: Parents>(
         let mut f = inertia_times_subspace(seg, &composite[k]);
         mass[k * n + k] = project(seg, f);
         let mut j = k;
-        while let Some(i) = p.parent(j) {
+        for i in p.ancestors(k) {
             f = placed(j).wrench_to_parent(f);
             let x = project(&segments[i], f);
             mass[k * n + i] = x;

@@ -140,19 +140,33 @@ fn rnea_kernel<P: Parents>(
         if let Some(x) = qdd {
             a = add_joint_motion(seg, a, x[k]);
         }
-        motion.velocity[k] = v;
-        motion.accel[k] = a;
+        if !P::SERIAL {
+            // Read back by the children on other branches (a serial step keeps `last`).
+            motion.velocity[k] = v;
+            motion.accel[k] = a;
+        }
         last = (v, a);
         wrench[k] = seg.inertia.newton_euler(v, a);
     }
     // Backward: the wrench transmitted across each joint (the segment's own plus its
     // children's, already added), projected on its subspace, then carried to the parent's frame.
+    // A serial chain's is the running sum, in registers.
+    let mut total = Wrench::zero();
     for k in (0..n).rev() {
         let seg = &segments[k];
-        tau[k] = project(seg, wrench[k]);
+        let w = if P::SERIAL {
+            total.add(wrench[k])
+        } else {
+            wrench[k]
+        };
+        tau[k] = project(seg, w);
         if let Some(i) = p.parent(k) {
-            let carried = Placed::new(seg, sin_cos[k], q[k]).wrench_to_parent(wrench[k]);
-            wrench[i] = wrench[i].add(carried);
+            let carried = Placed::new(seg, sin_cos[k], q[k]).wrench_to_parent(w);
+            if P::SERIAL {
+                total = carried;
+            } else {
+                wrench[i] = wrench[i].add(carried);
+            }
         }
     }
 }

@@ -75,20 +75,32 @@ fn crba_world_kernel<P: Parents>(
     let (composite, mass) = (&mut composite[..n], &mut mass[..n * n]);
     if !P::SERIAL {
         mass.fill(0.0);
+        composite.copy_from_slice(inertia);
     }
-    composite.copy_from_slice(inertia);
+    // A serial chain's composite is the running sum over the segments below (in registers).
+    let mut running = SpatialInertia::zero();
     for k in (0..n).rev() {
-        let f = composite[k].mul_motion(subspace[k]);
+        let c = if P::SERIAL {
+            running = if k + 1 == n {
+                inertia[k]
+            } else {
+                running.add(&inertia[k])
+            };
+            running
+        } else {
+            composite[k]
+        };
+        let f = c.mul_motion(subspace[k]);
         mass[k * n + k] = subspace[k].dot(f);
-        let mut up = p.parent(k);
-        while let Some(j) = up {
+        for j in p.ancestors(k) {
             let x = subspace[j].dot(f);
             mass[k * n + j] = x;
             mass[j * n + k] = x;
-            up = p.parent(j);
         }
-        if let Some(i) = p.parent(k) {
-            composite[i] = composite[i].add(&composite[k]);
+        if !P::SERIAL {
+            if let Some(i) = p.parent(k) {
+                composite[i] = composite[i].add(&c);
+            }
         }
     }
 }
@@ -149,17 +161,29 @@ fn nle_kernel<P: Parents>(
                 (v, ap.add(v.cross(sqd)))
             }
         };
-        motion.velocity[k] = v;
-        motion.accel[k] = a;
+        if !P::SERIAL {
+            // Read back by the children on other branches (a serial step keeps `last`).
+            motion.velocity[k] = v;
+            motion.accel[k] = a;
+        }
         last = (v, a);
         wrench[k] = inertia[k].newton_euler(v, a);
     }
     // Backward: the wrench transmitted across each joint (its subtree's), projected on its
-    // subspace and added to the parent's.
+    // subspace and added to the parent's (a serial chain's is the running sum, in registers).
+    let mut total = Wrench::zero();
     for k in (0..n).rev() {
-        tau[k] = subspace[k].dot(wrench[k]);
-        if let Some(i) = p.parent(k) {
-            wrench[i] = wrench[i].add(wrench[k]);
+        let w = if P::SERIAL {
+            total = total.add(wrench[k]);
+            total
+        } else {
+            wrench[k]
+        };
+        tau[k] = subspace[k].dot(w);
+        if !P::SERIAL {
+            if let Some(i) = p.parent(k) {
+                wrench[i] = wrench[i].add(w);
+            }
         }
     }
 }

@@ -53,16 +53,13 @@ pub(crate) fn ltdl_factor_in_place<P: Parents>(
             });
         }
         let inv = 1.0 / d;
-        let mut up = p.parent(k);
-        while let Some(i) = up {
+        for i in p.ancestors(k) {
             let l = a[k + i * n] * inv;
-            let mut down = Some(i);
-            while let Some(j) = down {
+            a[i + i * n] -= l * a[k + i * n];
+            for j in p.ancestors(i) {
                 a[i + j * n] -= l * a[k + j * n];
-                down = p.parent(j);
             }
             a[k + i * n] = l;
-            up = p.parent(i);
         }
     }
     Ok(())
@@ -83,10 +80,8 @@ pub(crate) fn ltdl_solve_in_place<P: Parents>(p: P, f: &[f64], b: &mut [f64]) {
     // Lᵀ z = b, from the leaves: z_k is final once every descendant is done.
     for k in (0..n).rev() {
         let zk = b[k];
-        let mut up = p.parent(k);
-        while let Some(i) = up {
+        for i in p.ancestors(k) {
             b[i] -= f[k + i * n] * zk;
-            up = p.parent(i);
         }
     }
     // y = D⁻¹ z: independent divisions.
@@ -95,12 +90,7 @@ pub(crate) fn ltdl_solve_in_place<P: Parents>(p: P, f: &[f64], b: &mut [f64]) {
     }
     // L x = y, from the root.
     for k in 0..n {
-        let mut s = 0.0;
-        let mut up = p.parent(k);
-        while let Some(i) = up {
-            s += f[k + i * n] * b[i];
-            up = p.parent(i);
-        }
+        let s: f64 = p.ancestors(k).map(|i| f[k + i * n] * b[i]).sum();
         b[k] -= s;
     }
 }

@@ -18,10 +18,32 @@ pub(crate) trait Parents: Copy {
     /// True if every parent is the coordinate before ($\lambda(k) = k - 1$): every pair of
     /// coordinates is then related, so a pass writes every entry of an `n × n` matrix.
     const SERIAL: bool;
+    /// The ancestors of a coordinate, nearest first.
+    type Ancestors: Iterator<Item = usize>;
     /// Number of coordinates.
     fn len(self) -> usize;
     /// The parent of coordinate `k`.
     fn parent(self, k: usize) -> Option<usize>;
+    /// The ancestors of coordinate `k`, nearest first: $\lambda(k), \lambda(\lambda(k)), \dots$
+    /// (a counted loop `k − 1, …, 0` for a serial chain).
+    fn ancestors(self, k: usize) -> Self::Ancestors;
+}
+
+/// The ancestors of a coordinate of a [`Tree`], nearest first.
+#[derive(Debug, Clone)]
+pub(crate) struct TreeAncestors<'a> {
+    parents: &'a [Option<usize>],
+    next: Option<usize>,
+}
+
+impl Iterator for TreeAncestors<'_> {
+    type Item = usize;
+    #[inline(always)]
+    fn next(&mut self) -> Option<usize> {
+        let k = self.next?;
+        self.next = self.parents[k];
+        Some(k)
+    }
 }
 
 /// A serial chain of `N` coordinates.
@@ -30,6 +52,11 @@ pub(crate) struct Chain<const N: usize>;
 
 impl<const N: usize> Parents for Chain<N> {
     const SERIAL: bool = true;
+    type Ancestors = core::iter::Rev<core::ops::Range<usize>>;
+    #[inline(always)]
+    fn ancestors(self, k: usize) -> Self::Ancestors {
+        (0..k).rev()
+    }
     #[inline(always)]
     fn len(self) -> usize {
         N
@@ -46,6 +73,11 @@ pub(crate) struct ChainDyn(pub(crate) usize);
 
 impl Parents for ChainDyn {
     const SERIAL: bool = true;
+    type Ancestors = core::iter::Rev<core::ops::Range<usize>>;
+    #[inline(always)]
+    fn ancestors(self, k: usize) -> Self::Ancestors {
+        (0..k).rev()
+    }
     #[inline(always)]
     fn len(self) -> usize {
         self.0
@@ -60,8 +92,16 @@ impl Parents for ChainDyn {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Tree<'a>(pub(crate) &'a [Option<usize>]);
 
-impl Parents for Tree<'_> {
+impl<'a> Parents for Tree<'a> {
     const SERIAL: bool = false;
+    type Ancestors = TreeAncestors<'a>;
+    #[inline(always)]
+    fn ancestors(self, k: usize) -> Self::Ancestors {
+        TreeAncestors {
+            parents: self.0,
+            next: self.0[k],
+        }
+    }
     #[inline(always)]
     fn len(self) -> usize {
         self.0.len()
@@ -166,6 +206,12 @@ mod tests {
         for k in 0..4 {
             assert_eq!(Chain::<4>.parent(k), Tree(&chain).parent(k));
             assert_eq!(ChainDyn(4).parent(k), Tree(&chain).parent(k));
+            let up: Vec<usize> = Tree(&chain).ancestors(k).collect();
+            assert_eq!(Chain::<4>.ancestors(k).collect::<Vec<_>>(), up);
+            assert_eq!(ChainDyn(4).ancestors(k).collect::<Vec<_>>(), up);
         }
+        let branched = [None, Some(0), Some(0), Some(2), None];
+        assert_eq!(Tree(&branched).ancestors(3).collect::<Vec<_>>(), [2, 0]);
+        assert_eq!(Tree(&branched).ancestors(4).count(), 0);
     }
 }
