@@ -45,12 +45,25 @@ pub enum Error {
         reason: &'static str,
     },
 
-    /// A name (of a coordinate, a parameter, an option) is not known.
-    #[error("unknown {what} `{name}`")]
+    /// A name (of a frame, a coordinate, a parameter, an option) is not known. The message
+    /// lists the valid names (when there are any to list).
+    #[error("unknown {what} `{name}`{}", name_list(valid))]
     UnknownName {
-        /// What kind of name (`"coordinate"`, `"parameter"`, ...).
+        /// What kind of name (`"frame"`, `"coordinate"`, `"parameter"`, ...).
         what: &'static str,
         /// The name given.
+        name: String,
+        /// The names that would have been accepted, in their natural order (empty when there
+        /// is no list to offer).
+        valid: Vec<String>,
+    },
+
+    /// A name that must be unique (of a frame, of an element of a system) is used twice.
+    #[error("duplicate {what} `{name}`: each must have its own name")]
+    DuplicateName {
+        /// What kind of name (`"frame name"`, `"element name"`).
+        what: &'static str,
+        /// The name given twice.
         name: String,
     },
 
@@ -102,6 +115,27 @@ pub enum Error {
         iterations: usize,
         /// Residual norm at the last iterate.
         residual: f64,
+    },
+
+    /// A static equilibrium cannot be found because a direction of the coordinates has no
+    /// restoring stiffness (the rigidity matrix $B$ is singular or negative along it) while an
+    /// unbalanced generalized force acts along it: a coordinate that no support, spring or
+    /// cylinder holds.
+    #[error(
+        "static equilibrium: no restoring stiffness along coordinate `{coordinate}` (stiffness \
+         eigenvalue {eigenvalue:e}, direction {direction:?}) against an unbalanced generalized \
+         force {force:e}: add a support, spring or cylinder that holds it"
+    )]
+    NoRestoringStiffness {
+        /// Name of the coordinate dominating the unrestrained direction.
+        coordinate: String,
+        /// The eigenvalue of $B$ along the direction (zero to rounding, or negative).
+        eigenvalue: f64,
+        /// The unrestrained direction: the unit eigenvector of $B$, one entry per coordinate.
+        direction: Vec<f64>,
+        /// The generalized force along the direction, $v^{\mathsf T} \nabla V$, at the last
+        /// iterate (N or N·m).
+        force: f64,
     },
 
     /// An equilibrium was found but it is not stable: the stiffness matrix is not positive definite.
@@ -190,6 +224,29 @@ impl Error {
             reason,
         }
     }
+
+    /// An [`Error::UnknownName`] for the name `name` of kind `what`, listing the `valid` names.
+    pub fn unknown_name<S: Into<String>>(
+        what: &'static str,
+        name: impl Into<String>,
+        valid: impl IntoIterator<Item = S>,
+    ) -> Self {
+        Error::UnknownName {
+            what,
+            name: name.into(),
+            valid: valid.into_iter().map(Into::into).collect(),
+        }
+    }
+}
+
+/// The end of the message of [`Error::UnknownName`]: the valid names, quoted, after
+/// `; valid: ` (nothing for an empty list).
+fn name_list(valid: &[String]) -> String {
+    if valid.is_empty() {
+        return String::new();
+    }
+    let quoted: Vec<String> = valid.iter().map(|v| format!("`{v}`")).collect();
+    format!("; valid: {}", quoted.join(", "))
 }
 
 /// Whether every entry is finite. `x − x` is `+0` for a finite `x` and NaN otherwise, so the

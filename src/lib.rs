@@ -121,17 +121,63 @@ pub mod workspace;
 pub use error::{Error, Result};
 pub use workspace::Workspace;
 
+/// The linear-algebra crate of the API (faer 0.24), re-exported so that downstream code names
+/// [`faer::Mat`] and [`faer::MatRef`] without adding a dependency of its own (and without
+/// matching its version and features by hand): `use excavator_dynamics::faer::{Mat, MatRef};`.
+///
+/// ```
+/// use excavator_dynamics::faer::Mat;
+/// use excavator_dynamics::prelude::*;
+///
+/// let m: Mat<f64> = Mat::identity(2, 2);
+/// let k = Mat::from_fn(2, 2, |i, j| if i == j { 4.0 } else { 0.0 });
+/// let modal = ModalAnalysis::undamped(m.as_ref(), k.as_ref())?;
+/// assert!((modal.modes()[0].frequency().rad_s() - 2.0).abs() < 1e-12);
+/// # Ok::<(), excavator_dynamics::Error>(())
+/// ```
+pub use faer;
+
 /// The README's code examples, compiled and run as doctests.
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
 
 /// The traits and types most programs need: `use excavator_dynamics::prelude::*;`.
+///
+/// Everything a model builder names: the chain ([`SerialChain`](crate::chain::SerialChain),
+/// [`Joint`](crate::chain::Joint), [`RigidBody`](crate::chain::RigidBody)), the spatial types
+/// ([`Vec3`](crate::spatial::Vec3), [`Mat3`](crate::spatial::Mat3),
+/// [`Transform`](crate::spatial::Transform), the rotations `rot_x`, `rot_y`, `rot_z`,
+/// `rot_axis`), every force element, the system and its equilibrium, and the modal analysis.
+///
+/// ```
+/// use excavator_dynamics::prelude::*;
+///
+/// // A mass on a vertical spring, its natural frequency sqrt(k/m): no other import.
+/// let chain = SerialChain::builder()
+///     .frame("z", Transform::from_rotation(rot_z(0.3)), Joint::prismatic(Vec3::unit_z()),
+///            RigidBody::point_mass(100.0, Vec3::zeros()))
+///     .build()?;
+/// let z = chain.frame_index("z")?;
+/// let system = MechanicalSystem::new(chain)
+///     .with_element(SupportSpring::new("spring", z, Vec3::zeros(), 1e4, 0.0)?)?;
+/// let q = system.static_equilibrium(&[0.0])?.q;
+/// let (m, k) = (system.chain().mass_matrix(&q)?, system.rigidity_matrix(&q)?);
+/// let modal = ModalAnalysis::undamped(m.as_ref(), k.as_ref())?;
+/// assert!((modal.modes()[0].frequency().rad_s() - 10.0).abs() < 1e-9);
+/// # Ok::<(), excavator_dynamics::Error>(())
+/// ```
 pub mod prelude {
     pub use crate::chain::{Joint, JointKind, MultibodyChain, RigidBody, SerialChain};
+    pub use crate::elements::{
+        Attachment, CylinderSpec, Element, ForceLaw, HydraulicCylinder, JointSpring, PointForce,
+        PointSpring, SupportSpring,
+    };
     pub use crate::error::{Error, Result};
     pub use crate::excavator::{Coord, Excavator, ExcavatorParams, Pose};
+    pub use crate::modal::{Frequency, ModalAnalysis};
     pub use crate::ode::{OdeSystem, Stepper};
-    pub use crate::system::{MechanicalSystem, StiffnessChoice};
+    pub use crate::spatial::{rot_axis, rot_x, rot_y, rot_z, Mat3, Transform, Vec3};
+    pub use crate::system::{Equilibrium, EquilibriumOptions, MechanicalSystem, StiffnessChoice};
     pub use crate::workspace::Workspace;
 }

@@ -91,6 +91,58 @@ pub trait MultibodyChain {
             .nth(k)
     }
 
+    /// The index of the frame named `name` (fixed frames count: this is the index that
+    /// [`Attachment`](crate::elements::Attachment)s, supports and point forces take).
+    ///
+    /// ```
+    /// use excavator_dynamics::prelude::*;
+    ///
+    /// let chain = SerialChain::builder()
+    ///     .frame("heave", Transform::identity(), Joint::prismatic(Vec3::unit_z()),
+    ///            RigidBody::point_mass(1000.0, Vec3::zeros()))
+    ///     .frame("column", Transform::from_translation(Vec3::new(0.0, 0.0, -1.0)), Joint::fixed(),
+    ///            RigidBody::point_mass(200.0, Vec3::zeros()))
+    ///     .frame("boom", Transform::identity(), Joint::revolute(Vec3::unit_y()),
+    ///            RigidBody::point_mass(300.0, Vec3::new(2.0, 0.0, 0.0)))
+    ///     .build()?;
+    /// assert_eq!(chain.frame_index("boom")?, 2);          // the fixed column counts
+    /// assert_eq!(chain.coordinate_index("boom")?, 1);     // it does not carry a coordinate
+    /// let e = chain.frame_index("jib").unwrap_err();
+    /// assert_eq!(e.to_string(), "unknown frame `jib`; valid: `heave`, `column`, `boom`");
+    /// # Ok::<(), excavator_dynamics::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`](crate::Error::UnknownName) listing every frame's name, in frame
+    /// order, if no frame is named `name`.
+    fn frame_index(&self, name: &str) -> crate::Result<usize> {
+        (0..self.n_frames())
+            .find(|&i| self.frame_name(i) == name)
+            .ok_or_else(|| {
+                crate::Error::unknown_name(
+                    "frame",
+                    name,
+                    (0..self.n_frames()).map(|i| self.frame_name(i)),
+                )
+            })
+    }
+
+    /// The index in `q` of the coordinate named `name`: the name of the frame whose joint
+    /// carries it (see [`frame_index`](Self::frame_index) for an example). This is the index
+    /// that [`JointSpring`](crate::elements::JointSpring)s take.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`](crate::Error::UnknownName) listing every coordinate's name, in
+    /// `q` order, if no coordinate is named `name` (a fixed frame's name is not a coordinate's).
+    fn coordinate_index(&self, name: &str) -> crate::Result<usize> {
+        let names = || {
+            (0..self.dof()).filter_map(|k| self.frame_of_coordinate(k).map(|i| self.frame_name(i)))
+        };
+        names()
+            .position(|n| n == name)
+            .ok_or_else(|| crate::Error::unknown_name("coordinate", name, names()))
+    }
+
     /// The chain's *segments* ([`Segment`]), one per coordinate, if the chain stores them:
     /// coordinate `k`'s joint, the fixed placement that leads to it from the previous
     /// coordinate's frame, and the composite body of its frame (`frame_of_coordinate(k)`) and of

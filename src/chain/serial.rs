@@ -163,8 +163,9 @@ impl SerialChainBuilder {
     /// [`Error::InvalidParameter`] naming the field (`frames[i].…`, `gravity`) when a number is
     /// not finite, a rotation is not orthonormal (tolerance 1e-9; a rotation within it but not
     /// orthonormal to rounding is replaced by the nearest rotation), a joint axis is not a unit
-    /// vector (tolerance 1e-9; a joint axis within it is normalized), a body is unphysical ([`RigidBody::validate`]), or two frames share
-    /// a name; [`Error::DimensionMismatch`] for a chain with no frames.
+    /// vector (tolerance 1e-9; a joint axis within it is normalized), a body is unphysical ([`RigidBody::validate`]);
+    /// [`Error::DuplicateName`] if two frames share a name; [`Error::DimensionMismatch`] for a
+    /// chain with no frames.
     pub fn build(self) -> Result<SerialChain> {
         if self.frames.is_empty() {
             return Err(Error::DimensionMismatch {
@@ -212,8 +213,8 @@ impl SerialChainBuilder {
             let f = &frames[i];
             f.body.validate(&format!("frames[{i}].body"))?;
             if frames[..i].iter().any(|g| g.name == f.name) {
-                return Err(Error::UnknownName {
-                    what: "frame name (duplicate)",
+                return Err(Error::DuplicateName {
+                    what: "frame name",
                     name: f.name.clone(),
                 });
             }

@@ -393,10 +393,7 @@ impl ExcavatorParams {
         if hit {
             Ok(())
         } else {
-            Err(Error::UnknownName {
-                what: "parameter",
-                name: name.to_string(),
-            })
+            Err(Error::unknown_name("parameter", name, self.names()))
         }
     }
 

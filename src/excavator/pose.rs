@@ -133,10 +133,7 @@ impl FromStr for Coord {
         Coord::ALL
             .into_iter()
             .find(|c| c.name() == s)
-            .ok_or_else(|| Error::UnknownName {
-                what: "coordinate",
-                name: s.to_string(),
-            })
+            .ok_or_else(|| Error::unknown_name("coordinate", s, Coord::ALL.map(Coord::name)))
     }
 }
 

@@ -116,9 +116,12 @@ impl Solution {
             .names
             .as_ref()
             .and_then(|names| names.iter().position(|n| n == name))
-            .ok_or_else(|| Error::UnknownName {
-                what: "state component",
-                name: name.to_string(),
+            .ok_or_else(|| {
+                Error::unknown_name(
+                    "state component",
+                    name,
+                    self.names.iter().flatten().cloned(),
+                )
             })?;
         self.column(index)
     }

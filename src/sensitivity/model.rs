@@ -93,10 +93,7 @@ impl ExcavatorModel {
             let n = n.as_ref();
             for member in n.split('&') {
                 if base.get(member).is_none() {
-                    return Err(Error::UnknownName {
-                        what: "parameter",
-                        name: member.to_string(),
-                    });
+                    return Err(Error::unknown_name("parameter", member, base.names()));
                 }
             }
             if out.iter().any(|m: &String| m == n) {
