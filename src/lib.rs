@@ -40,7 +40,11 @@
 //! - *Describe a machine*: build a [`SerialChain`](chain::SerialChain) (joints, fixed offsets and
 //!   rigid bodies, validated) or implement [`MultibodyChain`](chain::MultibodyChain) for your own
 //!   type; add springs, supports, cylinders and forces from [`elements`] in a
-//!   [`MechanicalSystem`](system::MechanicalSystem). The BTH-600 is ready-made:
+//!   [`MechanicalSystem`](system::MechanicalSystem), finding frames and coordinates by name
+//!   ([`frame_index`](chain::MultibodyChain::frame_index),
+//!   [`coordinate_index`](chain::MultibodyChain::coordinate_index)); `examples/truck_crane.rs`
+//!   builds a crane that way. The prelude brings every type this needs, and [`faer`] is
+//!   re-exported for the matrices. The BTH-600 is ready-made:
 //!   [`Excavator::bth600`](excavator::Excavator::bth600), with every parameter named in
 //!   [`ExcavatorParams`](excavator::ExcavatorParams).
 //! - *Evaluate the equations of motion in a loop*: create a [`Workspace`] (or

@@ -358,11 +358,17 @@ fn elastic_rigidity_has_the_structure_of_eq_6() {
 /// With no iterations allowed, a start away from equilibrium is NoConvergence too.
 #[test]
 fn no_equilibrium_is_no_convergence() {
+    // A mass that nothing holds: the solve names its coordinate and the unbalanced weight m g.
     let sys = MechanicalSystem::new(vertical_mass(5.0));
-    assert!(matches!(
-        sys.static_equilibrium(&[0.0]),
-        Err(Error::NoConvergence { .. })
-    ));
+    match sys.static_equilibrium(&[0.0]) {
+        Err(Error::NoRestoringStiffness {
+            coordinate, force, ..
+        }) => {
+            assert_eq!(coordinate, "z");
+            assert!((force.abs() - 5.0 * G).abs() < 1e-9, "{force}");
+        }
+        other => panic!("{other:?}"),
+    }
     let sys = MechanicalSystem::new(vertical_mass(5.0))
         .with_element(SupportSpring::new("spring", 0, Vec3::zeros(), 1e4, 0.0).unwrap())
         .unwrap();

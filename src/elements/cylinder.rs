@@ -8,8 +8,42 @@ use crate::kinematics::{forward_kinematics, point_position};
 use crate::workspace::Workspace;
 use num_traits::Float;
 
+/// The default bulk modulus of [`CylinderSpec::builder`], Pa: air-free mineral hydraulic oil at
+/// 50 °C, "around 1.5 · 10⁵ N/cm²" (HAWE Hydraulik, *Fluid lexicon*, entry "Bulk modulus",
+/// <https://www.hawe.com/fluid-lexicon/bulk-modulus/>). The same entry warns that entrained air
+/// lowers it "often [to] 1.0 to 1.2 · 10⁵ N/cm²" in practice, and hoses add their own
+/// compliance: give the effective value of the circuit with
+/// [`CylinderSpecBuilder::bulk_modulus`] when it is known. (The BTH-600 parameter set uses its
+/// own estimate, 1.6 GPa, `ExcavatorParams::oil_bulk_modulus`.)
+pub const MINERAL_OIL_BULK_MODULUS: f64 = 1.5e9;
+
+/// The default dead volume of each chamber in [`CylinderSpec::builder`], as a fraction of that
+/// chamber's swept volume (area × stroke): $V_{0p} = 0.1\,A_p s$, $V_{0r} = 0.1\,A_r s$. An
+/// engineering estimate of the end clearance and the hose to the valve block, not a standard
+/// value (the BTH-600's 1 L per chamber is 0.06–0.12 of its swept volumes); it keeps both
+/// chambers' volumes, and so the oil spring's stiffness, finite at the ends of the stroke. Give
+/// the circuit's volumes with [`CylinderSpecBuilder::dead_volumes`] when they are known.
+pub const DEFAULT_DEAD_VOLUME_FRACTION: f64 = 0.1;
+
 /// Geometry and oil of a double-acting hydraulic cylinder (see [`HydraulicCylinder`] for the
-/// stroke convention and the stiffness).
+/// stroke convention and the stiffness). Build one with [`CylinderSpec::builder`] (defaults for
+/// the dead volumes and the bulk modulus) or write the seven fields.
+///
+/// ```
+/// use excavator_dynamics::elements::{CylinderSpec, MINERAL_OIL_BULK_MODULUS};
+///
+/// // Bore 120 mm, rod 70 mm, stroke 1 m, 1.4 m between the pins fully retracted.
+/// let spec = CylinderSpec::builder(0.12, 0.07, 1.0, 1.4).build()?;
+/// assert_eq!(spec.bulk_modulus, MINERAL_OIL_BULK_MODULUS);
+/// assert!((spec.dead_volume_piston - 0.1 * spec.piston_area() * 1.0).abs() < 1e-15);
+/// let oil = CylinderSpec::builder(0.12, 0.07, 1.0, 1.4)
+///     .dead_volumes(2e-3, 1e-3)              // m³, from the hydraulic circuit
+///     .bulk_modulus(1.2e9)                   // Pa, effective (entrained air, hoses)
+///     .build()?;
+/// assert!(oil.stiffness_at("boom", 1.9)? < spec.stiffness_at("boom", 1.9)?);
+/// assert!(CylinderSpec::builder(0.07, 0.12, 1.0, 1.4).build().is_err()); // rod thicker than bore
+/// # Ok::<(), excavator_dynamics::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CylinderSpec {
     /// Bore (piston) diameter $D$, m.
@@ -28,7 +62,77 @@ pub struct CylinderSpec {
     pub bulk_modulus: f64,
 }
 
+/// Builds a [`CylinderSpec`] from its geometry, with documented defaults for the rest: dead
+/// volumes [`DEFAULT_DEAD_VOLUME_FRACTION`] of each chamber's swept volume, bulk modulus
+/// [`MINERAL_OIL_BULK_MODULUS`]. Made by [`CylinderSpec::builder`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderSpecBuilder {
+    bore: f64,
+    rod_diameter: f64,
+    stroke: f64,
+    retracted_length: f64,
+    dead_volumes: Option<[f64; 2]>,
+    bulk_modulus: f64,
+}
+
+impl CylinderSpecBuilder {
+    /// Sets the dead volumes of the piston-side and the rod-side chamber, m³ (default:
+    /// [`DEFAULT_DEAD_VOLUME_FRACTION`] of each chamber's swept volume).
+    pub fn dead_volumes(mut self, piston: f64, rod: f64) -> Self {
+        self.dead_volumes = Some([piston, rod]);
+        self
+    }
+
+    /// Sets the (effective) bulk modulus of the oil, Pa (default [`MINERAL_OIL_BULK_MODULUS`]).
+    pub fn bulk_modulus(mut self, bulk_modulus: f64) -> Self {
+        self.bulk_modulus = bulk_modulus;
+        self
+    }
+
+    /// Validates and builds.
+    ///
+    /// # Errors
+    /// As [`CylinderSpec::validate`], the fields named `cylinder.…`.
+    pub fn build(self) -> Result<CylinderSpec> {
+        let [piston, annulus] = cylinder_areas(self.bore, self.rod_diameter);
+        let [dead_volume_piston, dead_volume_rod] = self.dead_volumes.unwrap_or([
+            DEFAULT_DEAD_VOLUME_FRACTION * piston * self.stroke,
+            DEFAULT_DEAD_VOLUME_FRACTION * annulus * self.stroke,
+        ]);
+        let spec = CylinderSpec {
+            bore: self.bore,
+            rod_diameter: self.rod_diameter,
+            stroke: self.stroke,
+            retracted_length: self.retracted_length,
+            dead_volume_piston,
+            dead_volume_rod,
+            bulk_modulus: self.bulk_modulus,
+        };
+        spec.validate("cylinder")?;
+        Ok(spec)
+    }
+}
+
 impl CylinderSpec {
+    /// A builder for the cylinder of bore (piston diameter) `bore`, rod diameter
+    /// `rod_diameter`, stroke `stroke` and pin distance fully retracted `retracted_length`
+    /// (all m), with the defaults of [`CylinderSpecBuilder`].
+    pub fn builder(
+        bore: f64,
+        rod_diameter: f64,
+        stroke: f64,
+        retracted_length: f64,
+    ) -> CylinderSpecBuilder {
+        CylinderSpecBuilder {
+            bore,
+            rod_diameter,
+            stroke,
+            retracted_length,
+            dead_volumes: None,
+            bulk_modulus: MINERAL_OIL_BULK_MODULUS,
+        }
+    }
+
     /// Checks every field; `name` prefixes the messages.
     ///
     /// # Errors
@@ -242,6 +346,65 @@ impl HydraulicCylinder {
         Self::new(name, spec, a, b, l)
     }
 
+    /// A cylinder to be locked at the pin distance of the pose `q` *when it is added* to a
+    /// [`MechanicalSystem`](crate::system::MechanicalSystem) (or by
+    /// [`CylinderAtPose::lock`]): no chain is needed to describe it, so it can be written
+    /// before or after the chain moves into the system.
+    ///
+    /// ```
+    /// use excavator_dynamics::prelude::*;
+    ///
+    /// // A boom on a fixed column, held by a cylinder from the column to the boom.
+    /// let chain = SerialChain::builder()
+    ///     .frame("column", Transform::identity(), Joint::fixed(), RigidBody::point_mass(500.0, Vec3::zeros()))
+    ///     .frame("boom", Transform::from_translation(Vec3::new(0.0, 0.0, -2.0)),
+    ///            Joint::revolute(Vec3::unit_y()), RigidBody::point_mass(800.0, Vec3::new(3.0, 0.0, 0.0)))
+    ///     .build()?;
+    /// let spec = CylinderSpec::builder(0.12, 0.07, 1.0, 1.5).build()?;
+    /// let (column, boom) = (chain.frame_index("column")?, chain.frame_index("boom")?);
+    /// let cylinder = HydraulicCylinder::at_pose(
+    ///     "boom_cylinder", spec,
+    ///     Attachment::on_frame(column, Vec3::new(1.0, 0.0, 0.0)),
+    ///     Attachment::on_frame(boom, Vec3::new(1.5, 0.0, 0.5)),
+    ///     &[0.3],                                // the pose at which it is locked
+    /// )?
+    /// .with_damping(2e5)?;
+    /// let system = MechanicalSystem::new(chain).with_element(cylinder)?; // locked here
+    /// let Element::Cylinder(c) = &system.elements()[0] else { unreachable!() };
+    /// assert!(c.locked_length() > spec.min_length() && c.locked_length() < spec.max_length());
+    /// let eq = system.static_equilibrium(&[0.3])?;
+    /// assert!((eq.q[0] - 0.3).abs() < 0.01);     // the oil spring holds the boom near the pose
+    /// # Ok::<(), excavator_dynamics::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a bad `spec`, a non-finite pin or pose; the rest (pin
+    /// frames, the length of `q`, the stroke at the pose) is checked when it is locked.
+    pub fn at_pose(
+        name: impl Into<String>,
+        spec: CylinderSpec,
+        a: Attachment,
+        b: Attachment,
+        q: &[f64],
+    ) -> Result<CylinderAtPose> {
+        let name = name.into();
+        spec.validate(&name)?;
+        for v in a.point.to_array().into_iter().chain(b.point.to_array()) {
+            crate::error::check_finite(&format!("{name}.pin"), v)?;
+        }
+        for v in q {
+            crate::error::check_finite(&format!("{name}.pose"), *v)?;
+        }
+        Ok(CylinderAtPose {
+            name,
+            spec,
+            a,
+            b,
+            q: q.to_vec(),
+            damping: 0.0,
+        })
+    }
+
     /// The same cylinder with a viscous damper of coefficient `damping` (N·s/m, ≥ 0) along it.
     ///
     /// # Errors
@@ -315,5 +478,58 @@ impl HydraulicCylinder {
             min: self.spec.min_length(),
             max: self.spec.max_length(),
         }
+    }
+}
+
+/// A [`HydraulicCylinder`] described by its pose rather than its locked length: made by
+/// [`HydraulicCylinder::at_pose`], locked when it is added to a
+/// [`MechanicalSystem`](crate::system::MechanicalSystem) (through
+/// [`IntoElement`](super::IntoElement)) or by [`lock`](Self::lock).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CylinderAtPose {
+    name: String,
+    spec: CylinderSpec,
+    a: Attachment,
+    b: Attachment,
+    q: Vec<f64>,
+    damping: f64,
+}
+
+impl CylinderAtPose {
+    /// The same cylinder with a viscous damper of coefficient `damping` (N·s/m, ≥ 0) along it.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a negative or non-finite value.
+    pub fn with_damping(mut self, damping: f64) -> Result<Self> {
+        check_non_negative(&format!("{}.damping", self.name), damping)?;
+        self.damping = damping;
+        Ok(self)
+    }
+
+    /// The element's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The pose at which it is locked.
+    pub fn pose(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// The cylinder locked at the pin distance of its pose on `chain`
+    /// ([`HydraulicCylinder::locked_at_pose`], then the damping).
+    ///
+    /// # Errors
+    /// As [`HydraulicCylinder::locked_at_pose`].
+    pub fn lock<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<HydraulicCylinder> {
+        HydraulicCylinder::locked_at_pose(
+            self.name.clone(),
+            self.spec,
+            self.a,
+            self.b,
+            chain,
+            &self.q,
+        )?
+        .with_damping(self.damping)
     }
 }

@@ -47,7 +47,10 @@ mod support;
 
 pub use attachment::Attachment;
 pub(crate) use cylinder::{chamber_volumes_at, cylinder_areas, oil_spring_stiffness};
-pub use cylinder::{CylinderSpec, HydraulicCylinder};
+pub use cylinder::{
+    CylinderAtPose, CylinderSpec, CylinderSpecBuilder, HydraulicCylinder,
+    DEFAULT_DEAD_VOLUME_FRACTION, MINERAL_OIL_BULK_MODULUS,
+};
 pub use joint_spring::JointSpring;
 pub(crate) use plan::ForcePlan;
 pub use point_force::{ForceLaw, PointForce};
@@ -91,6 +94,30 @@ impl_from!(
     Cylinder(HydraulicCylinder),
     PointForce(PointForce)
 );
+
+/// What [`MechanicalSystem::add_element`](crate::system::MechanicalSystem::add_element)
+/// accepts: an element (anything that is `Into<Element>`), or a description that is completed
+/// against the system's chain when it is added ([`CylinderAtPose`], locked at its pose there).
+pub trait IntoElement {
+    /// The element on `chain`.
+    ///
+    /// # Errors
+    /// Whatever completing the element against `chain` finds (a cylinder out of stroke at its
+    /// pose, a pose of the wrong length).
+    fn into_element<C: MultibodyChain + ?Sized>(self, chain: &C) -> Result<Element>;
+}
+
+impl<T: Into<Element>> IntoElement for T {
+    fn into_element<C: MultibodyChain + ?Sized>(self, _chain: &C) -> Result<Element> {
+        Ok(self.into())
+    }
+}
+
+impl IntoElement for CylinderAtPose {
+    fn into_element<C: MultibodyChain + ?Sized>(self, chain: &C) -> Result<Element> {
+        Ok(self.lock(chain)?.into())
+    }
+}
 
 impl Element {
     /// The element's name.

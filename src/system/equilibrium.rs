@@ -29,7 +29,34 @@ impl Default for EquilibriumOptions {
     }
 }
 
-/// A static equilibrium found by [`MechanicalSystem::static_equilibrium`].
+/// A static equilibrium found by [`MechanicalSystem::static_equilibrium`], with how far it lies
+/// from the start.
+///
+/// Newton's method finds *an* equilibrium, not necessarily the one meant: a start far from the
+/// intended pose can settle elsewhere (past a vertical, on the other side of a cylinder's
+/// linkage). [`displacement`](Self::displacement) and
+/// [`largest_displacement`](Self::largest_displacement) say how far each coordinate moved, and
+/// the `Display` form lists them by name, so a surprising equilibrium shows.
+///
+/// ```
+/// use excavator_dynamics::prelude::*;
+///
+/// // A pendulum on a torsion spring relaxed at 0, started at 2.6 rad.
+/// let chain = SerialChain::builder()
+///     .frame("boom", Transform::identity(), Joint::revolute(Vec3::unit_y()),
+///            RigidBody::point_mass(100.0, Vec3::new(1.0, 0.0, 0.0)))
+///     .build()?;
+/// let alpha = chain.coordinate_index("boom")?;
+/// let system = MechanicalSystem::new(chain)
+///     .with_element(JointSpring::new("torsion", alpha, 5e4, 0.0)?)?;
+/// let eq = system.static_equilibrium(&[2.6])?;
+/// let (name, moved) = eq.largest_displacement().unwrap();
+/// assert_eq!(name, "boom");
+/// assert!((eq.q[0] - (2.6 + moved)).abs() < 1e-15 && moved < -2.0); // it swung back near 0
+/// println!("{eq}");                                                   // moved by, per coordinate
+/// # Ok::<(), excavator_dynamics::Error>(())
+/// ```
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Equilibrium {
     /// The equilibrium coordinates $q^*$.
@@ -38,6 +65,59 @@ pub struct Equilibrium {
     pub iterations: usize,
     /// $\lVert \nabla V(q^*) \rVert_\infty$ (N or N·m).
     pub residual: f64,
+    /// $q^* - q_0$: how far each coordinate moved from the start (m or rad).
+    pub displacement: Vec<f64>,
+    /// The coordinates' names ([`MechanicalSystem::coordinate_name`]), in `q` order.
+    pub coordinate_names: Vec<String>,
+}
+
+impl Equilibrium {
+    /// The displacement $q^*_k - q_{0,k}$ (m or rad) of the coordinate that moved most (in
+    /// absolute value; metres and radians compared as numbers), with its name; `None` for a
+    /// system without coordinates.
+    pub fn largest_displacement(&self) -> Option<(&str, f64)> {
+        (0..self.q.len())
+            .max_by(|&a, &b| {
+                self.displacement[a]
+                    .abs()
+                    .total_cmp(&self.displacement[b].abs())
+            })
+            .map(|k| (self.coordinate_names[k].as_str(), self.displacement[k]))
+    }
+
+    /// The displacement of the coordinate named `name` from the start (m or rad).
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] listing the coordinates' names.
+    pub fn displacement_of(&self, name: &str) -> Result<f64> {
+        self.coordinate_names
+            .iter()
+            .position(|n| n == name)
+            .map(|k| self.displacement[k])
+            .ok_or_else(|| Error::unknown_name("coordinate", name, self.coordinate_names.clone()))
+    }
+}
+
+impl core::fmt::Display for Equilibrium {
+    /// The iterations, the residual and, per coordinate, $q^*$ and the displacement from the
+    /// start, one line each.
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        writeln!(
+            f,
+            "static equilibrium after {} iterations (residual {:.3e}):",
+            self.iterations, self.residual
+        )?;
+        writeln!(f, "  {:<12} {:>14} {:>14}", "coordinate", "q*", "q* - q0")?;
+        for ((name, q), d) in self
+            .coordinate_names
+            .iter()
+            .zip(&self.q)
+            .zip(&self.displacement)
+        {
+            writeln!(f, "  {name:<12} {q:>14.6e} {d:>14.6e}")?;
+        }
+        Ok(())
+    }
 }
 
 struct Point {
@@ -124,9 +204,15 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     ///
     /// External point forces are loads in $D(t)$, not part of $V$: they do not enter the equilibrium.
     ///
+    /// The result carries the displacement $q^* - q_0$ per coordinate
+    /// ([`Equilibrium::largest_displacement`]): check it when the start was a guess.
+    ///
     /// # Errors
-    /// Bad `q0` or options; element errors at `q0`; [`Error::NoConvergence`] if the tolerance is
-    /// not reached in `max_iterations` or a line search fails; [`Error::UnstableEquilibrium`] if
+    /// Bad `q0` or options; element errors at `q0`; [`Error::NoRestoringStiffness`] naming the
+    /// coordinate (and giving the direction) along which $B$ has no restoring stiffness while
+    /// an unbalanced force acts, when that is why Newton fails (a coordinate that no support,
+    /// spring or cylinder holds); otherwise [`Error::NoConvergence`] if the tolerance is not
+    /// reached in `max_iterations` or a line search fails; [`Error::UnstableEquilibrium`] if
     /// $B(q^*)$ is not positive definite.
     pub fn static_equilibrium_with(
         &self,
@@ -144,11 +230,17 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         let mut trial = vec![0.0; n];
         while pt.gnorm > opts.tolerance * pt.scale {
             if iterations == opts.max_iterations {
-                return Err(Error::NoConvergence {
-                    method: "static equilibrium",
-                    iterations,
-                    residual: pt.gnorm,
-                });
+                return Err(self.diagnose_failure(
+                    &mut ws,
+                    &q,
+                    &pt,
+                    opts,
+                    Error::NoConvergence {
+                        method: "static equilibrium",
+                        iterations,
+                        residual: pt.gnorm,
+                    },
+                ));
             }
             iterations += 1;
             self.hessian_parts(&mut ws, &q, Parts::ALL)?;
@@ -190,20 +282,67 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
                     pt = p;
                 }
                 None => {
-                    return Err(Error::NoConvergence {
-                        method: "static equilibrium (line search)",
-                        iterations,
-                        residual: pt.gnorm,
-                    })
+                    return Err(self.diagnose_failure(
+                        &mut ws,
+                        &q,
+                        &pt,
+                        opts,
+                        Error::NoConvergence {
+                            method: "static equilibrium (line search)",
+                            iterations,
+                            residual: pt.gnorm,
+                        },
+                    ))
                 }
             }
         }
         self.check_stable(&mut ws, &q)?;
         Ok(Equilibrium {
+            displacement: q.iter().zip(q0).map(|(q, q0)| q - q0).collect(),
+            coordinate_names: (0..n)
+                .map(|k| self.coordinate_name(k).to_string())
+                .collect(),
             q,
             iterations,
             residual: pt.gnorm,
         })
+    }
+
+    /// Why Newton failed at the iterate `q` (point `pt`): [`Error::NoRestoringStiffness`] if a
+    /// direction of $B(q)$ with no restoring stiffness (eigenvalue $\le 10^{-10}\max\lvert\lambda\rvert$,
+    /// zero or negative) carries an unbalanced force above the tolerance (Newton's step cannot
+    /// remove it), else `failure`.
+    #[cold]
+    fn diagnose_failure(
+        &self,
+        ws: &mut SystemWorkspace,
+        q: &[f64],
+        pt: &Point,
+        opts: &EquilibriumOptions,
+        failure: Error,
+    ) -> Error {
+        let n = self.dof();
+        if self.hessian_parts(ws, q, Parts::ALL).is_err() {
+            return failure;
+        }
+        let b = MatRef::from_column_major_slice(&ws.mat, n, n).to_owned();
+        let Ok((vals, vecs)) = eigen(&b) else {
+            return failure;
+        };
+        let lmax = vals.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let force = |k: usize| (0..n).map(|i| vecs[(i, k)] * pt.grad[i]).sum::<f64>();
+        let worst = (0..n)
+            .filter(|&k| vals[k] <= 1e-10 * lmax)
+            .max_by(|&a, &b| force(a).abs().total_cmp(&force(b).abs()));
+        match worst {
+            Some(k) if force(k).abs() > opts.tolerance * pt.scale => Error::NoRestoringStiffness {
+                coordinate: self.coordinate_name(dominant(&vecs, k)).to_string(),
+                eigenvalue: vals[k],
+                direction: (0..n).map(|i| vecs[(i, k)]).collect(),
+                force: force(k),
+            },
+            _ => failure,
+        }
     }
 
     /// [`Error::UnstableEquilibrium`] unless $B(q)$ is positive definite.
@@ -216,16 +355,20 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         // Ascending order: vals[0] is the most negative. A relative threshold flags an exactly
         // neutral direction (eigenvalue 0 up to rounding) as not positive definite too.
         if n > 0 && vals[0] <= 1e-12 * lmax {
-            let k = (0..n)
-                .max_by(|&a, &b| vecs[(a, 0)].abs().total_cmp(&vecs[(b, 0)].abs()))
-                .unwrap_or(0);
             return Err(Error::UnstableEquilibrium {
-                coordinate: self.coordinate_name(k).to_string(),
+                coordinate: self.coordinate_name(dominant(&vecs, 0)).to_string(),
                 eigenvalue: vals[0],
             });
         }
         Ok(())
     }
+}
+
+/// The coordinate with the largest absolute entry of column `k` of `vecs` (0 for an empty one).
+fn dominant(vecs: &Mat<f64>, k: usize) -> usize {
+    (0..vecs.nrows())
+        .max_by(|&a, &b| vecs[(a, k)].abs().total_cmp(&vecs[(b, k)].abs()))
+        .unwrap_or(0)
 }
 
 /// Eigenvalues (ascending) and eigenvectors of a symmetric matrix.

@@ -83,7 +83,7 @@ pub use ode::MechanicalOde;
 pub use workspace::SystemWorkspace;
 
 use crate::chain::MultibodyChain;
-use crate::elements::{Element, ForcePlan};
+use crate::elements::{Element, ForcePlan, IntoElement};
 use crate::error::{check_finite_slice, Error, Result};
 use crate::kinematics::{check_workspace, forward_kinematics};
 
@@ -110,17 +110,27 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     ///
     /// # Errors
     /// As [`add_element`](Self::add_element).
-    pub fn with_element(mut self, element: impl Into<Element>) -> Result<Self> {
+    pub fn with_element(mut self, element: impl IntoElement) -> Result<Self> {
         self.add_element(element)?;
         Ok(self)
     }
 
-    /// Adds an element after checking that its frames and coordinates exist in the chain.
+    /// Adds an element after checking that its frames and coordinates exist in the chain and
+    /// that its name is new. A [`CylinderAtPose`](crate::elements::CylinderAtPose) is locked
+    /// here, at the pin distance of its pose on the system's chain.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming the element's field.
-    pub fn add_element(&mut self, element: impl Into<Element>) -> Result<()> {
-        let element = element.into();
+    /// [`Error::InvalidParameter`] naming the element's field; [`Error::DuplicateName`] if an
+    /// element of the system already has its name; the errors of locking a cylinder at its
+    /// pose. The system is unchanged on error.
+    pub fn add_element(&mut self, element: impl IntoElement) -> Result<()> {
+        let element = element.into_element(&self.chain)?;
+        if self.elements.iter().any(|e| e.name() == element.name()) {
+            return Err(Error::DuplicateName {
+                what: "element name",
+                name: element.name().to_string(),
+            });
+        }
         element.check(&self.chain)?;
         self.plan.add(&self.chain, self.elements.len(), &element);
         self.elements.push(element);
