@@ -10,8 +10,8 @@ use num_traits::Float;
 
 /// The default bulk modulus of [`CylinderSpec::builder`], Pa: air-free mineral hydraulic oil at
 /// 50 °C, "around 1.5 · 10⁵ N/cm²" (HAWE Hydraulik, *Fluid lexicon*, entry "Bulk modulus",
-/// <https://www.hawe.com/fluid-lexicon/bulk-modulus/>). The same entry warns that entrained air
-/// lowers it "often [to] 1.0 to 1.2 · 10⁵ N/cm²" in practice, and hoses add their own
+/// <https://www.hawe.com.cn/zh-cn/fluid-lexicon/bulk-modulus>). The same entry warns that entrained air
+/// lowers it to "often 1.0 to 1.2 · 10⁵ N/cm²" in practice, and hoses add their own
 /// compliance: give the effective value of the circuit with
 /// [`CylinderSpecBuilder::bulk_modulus`] when it is known. (The BTH-600 parameter set uses its
 /// own estimate, 1.6 GPa, `ExcavatorParams::oil_bulk_modulus`.)
