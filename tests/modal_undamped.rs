@@ -478,3 +478,101 @@ fn bad_inputs_are_errors() {
     assert!(empty.modes().is_empty());
     let _ = with_spectrum(&[], &mut Rng(0));
 }
+
+/// Issue 20: a pair in extreme but finite units. The reference is the pencil's scaling law:
+/// $(\alpha M_0, \beta K_0)$ has the eigenvalues $(\beta/\alpha)\lambda_0$ and the eigenvectors
+/// of $(M_0, K_0)$, whose closed form is $\lambda_0 = 2, 5$, $v \propto (1, 1), (1, -2)$
+/// (det$(K_0 - \lambda M_0) = 2\lambda^2 - 14\lambda + 20$). Where $(\beta/\alpha)\lambda_0$
+/// exceeds `f64::MAX` the answer must be an `Err` naming the eigenvalue, never an infinite
+/// $\omega^2$; elsewhere the answer must be as accurate as at $\alpha = \beta = 1$:
+/// eigenvalues to 4 ε relative (the balancing by powers of two is exact, so the unit-scale
+/// solve's few roundings are all there is), shapes to 4 ε, residual below 16 ε‖K‖ and
+/// $v^\mathsf{T} M v = 1$ to 4 ε, for every eigen-solver.
+#[test]
+fn extreme_units_are_solved_exactly_scaled_or_are_an_error() {
+    // The issue's case: 1.7e298 / 1e-300 overflows.
+    let e = ModalAnalysis::undamped(mat![[1e-300]].as_ref(), mat![[1.7e298]].as_ref()).unwrap_err();
+    assert!(
+        matches!(e, Error::NonFinite { what, .. } if what.contains("eigenvalue")),
+        "{e}"
+    );
+    let e = excavator_dynamics::modal::DampedModalAnalysis::new(
+        mat![[1e-300]].as_ref(),
+        mat![[0.0]].as_ref(),
+        mat![[1.7e298]].as_ref(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, Error::NonFinite { .. }), "{e}");
+    let e = frozen_state_analysis([(0.0, [0.0])], |_| Ok((mat![[1e-300]], mat![[1.7e298]])))
+        .unwrap_err();
+    assert!(matches!(e, Error::NonFinite { .. }), "{e}");
+
+    let m0 = mat![[2.0, 0.0], [0.0, 1.0]];
+    let k0 = mat![[6.0, -2.0], [-2.0, 4.0]];
+    let lam0 = [2.0, 5.0];
+    let s2 = 0.5_f64.sqrt();
+    let s5 = 0.2_f64.sqrt();
+    let shapes0 = [[s2, s2], [-s5, 2.0 * s5]];
+    let scales: [f64; 13] = [
+        1e-310, 5e-324, 1e-300, 1e-200, 1e-150, 1e-20, 1.0, 3.0, 1e20, 1e150, 1e200, 1e300, 2e307,
+    ];
+    let (mut solved, mut refused) = (0, 0);
+    for &alpha in &scales {
+        for &beta in &scales {
+            let m = Mat::from_fn(2, 2, |i, j| alpha * m0[(i, j)]);
+            let k = Mat::from_fn(2, 2, |i, j| beta * k0[(i, j)]);
+            // ln λ_max = ln β − ln α + ln 5: beyond ln MAX the eigenvalue is not a double.
+            let overflow = beta.ln() - alpha.ln() + 5f64.ln() > f64::MAX.ln();
+            for method in [
+                EigenMethod::HouseholderQl,
+                EigenMethod::Jacobi,
+                EigenMethod::Faer,
+            ] {
+                let mut ws = GeneralizedEigen::with_method(2, method);
+                let r = ModalAnalysis::undamped_with(&mut ws, m.as_ref(), k.as_ref());
+                if overflow {
+                    let e = r.unwrap_err();
+                    assert!(matches!(e, Error::NonFinite { .. }), "{e}");
+                    refused += 1;
+                    continue;
+                }
+                let modal = r.unwrap_or_else(|e| panic!("α = {alpha:e}, β = {beta:e}: {e}"));
+                let ratio = beta / alpha;
+                for (i, mode) in modal.modes().iter().enumerate() {
+                    let expected = lam0[i] * ratio;
+                    let w2 = mode.omega_squared();
+                    if expected.abs() >= f64::MIN_POSITIVE * 1e3 {
+                        assert!(
+                            (w2 - expected).abs() <= 4.0 * EPS * expected,
+                            "{method:?} α = {alpha:e}, β = {beta:e}: ω² = {w2:e}, expected {expected:e}"
+                        );
+                    } else {
+                        // The eigenvalue underflows: an absolute error below the smallest normal.
+                        assert!((w2 - expected).abs() <= 1e3 * f64::MIN_POSITIVE, "{w2:e}");
+                    }
+                    for (x, y) in mode.shape().iter().zip(shapes0[i]) {
+                        assert!(
+                            (x - y).abs() <= 4.0 * EPS,
+                            "{method:?} {alpha:e} {beta:e} {x} {y}"
+                        );
+                    }
+                    let res = mode.residual();
+                    assert!(res.is_finite() && res <= 16.0 * EPS * 8.0 * beta, "{res:e}");
+                    // vᵀ M v = Σ α m0_ii v_i², evaluated as (√α v_i)² so the test cannot overflow.
+                    let vmv: f64 = mode
+                        .mass_normalized_shape()
+                        .iter()
+                        .enumerate()
+                        .map(|(j, v)| m0[(j, j)] * (alpha.sqrt() * v).powi(2))
+                        .sum();
+                    assert!((vmv - 1.0).abs() <= 4.0 * EPS, "{vmv}");
+                }
+                solved += 1;
+            }
+        }
+    }
+    assert!(
+        solved > 400 && refused > 20,
+        "{solved} solved, {refused} refused"
+    );
+}

@@ -34,7 +34,8 @@ impl CylinderSpec {
     /// # Errors
     /// [`Error::InvalidParameter`] naming the field: a non-positive bore, stroke, retracted
     /// length or bulk modulus, a negative rod diameter or dead volume, a rod not thinner than
-    /// the bore, a non-finite value.
+    /// the bore, a non-finite value, a bore or stroke so large that the area or the longest
+    /// length overflows.
     pub fn validate(&self, name: &str) -> Result<()> {
         check_positive(&format!("{name}.bore"), self.bore)?;
         check_non_negative(&format!("{name}.rod_diameter"), self.rod_diameter)?;
@@ -52,7 +53,22 @@ impl CylinderSpec {
             self.dead_volume_piston,
         )?;
         check_non_negative(&format!("{name}.dead_volume_rod"), self.dead_volume_rod)?;
-        check_positive(&format!("{name}.bulk_modulus"), self.bulk_modulus)
+        check_positive(&format!("{name}.bulk_modulus"), self.bulk_modulus)?;
+        if !self.piston_area().is_finite() {
+            return Err(Error::invalid(
+                format!("{name}.bore"),
+                self.bore,
+                "the piston area overflows",
+            ));
+        }
+        if !self.max_length().is_finite() {
+            return Err(Error::invalid(
+                format!("{name}.stroke"),
+                self.stroke,
+                "the longest length overflows",
+            ));
+        }
+        Ok(())
     }
 
     /// Piston area $A_p = \pi D^2 / 4$, m².
@@ -80,7 +96,7 @@ impl CylinderSpec {
     /// # Errors
     /// [`Error::Unreachable`] if `length` is outside $\lbrack l_{\min}, l_{\max} \rbrack$ (or not
     /// finite); [`Error::InvalidParameter`] if a chamber volume is not positive (an end of
-    /// stroke with zero dead volume).
+    /// stroke with zero dead volume) or overflows.
     pub fn chamber_volumes(&self, name: &str, length: f64) -> Result<(f64, f64)> {
         let (lo, hi) = (self.min_length(), self.max_length());
         if !(length >= lo && length <= hi) {
@@ -97,14 +113,14 @@ impl CylinderSpec {
             [self.dead_volume_piston, self.dead_volume_rod],
             length,
         );
-        if vp.is_nan() || vp <= 0.0 {
+        if !vp.is_finite() || vp <= 0.0 {
             return Err(Error::invalid(
                 format!("{name}.piston_chamber_volume"),
                 vp,
                 "chamber volume must be positive (end of stroke with no dead volume)",
             ));
         }
-        if vr.is_nan() || vr <= 0.0 {
+        if !vr.is_finite() || vr <= 0.0 {
             return Err(Error::invalid(
                 format!("{name}.rod_chamber_volume"),
                 vr,
@@ -117,11 +133,20 @@ impl CylinderSpec {
     /// Oil-spring stiffness $k(l) = E (A_p^2/V_p(l) + A_r^2/V_r(l))$ at pin distance `length`, N/m.
     ///
     /// # Errors
-    /// As [`chamber_volumes`](Self::chamber_volumes).
+    /// As [`chamber_volumes`](Self::chamber_volumes); [`Error::InvalidParameter`] naming
+    /// `{name}.stiffness` if the stiffness overflows.
     pub fn stiffness_at(&self, name: &str, length: f64) -> Result<f64> {
         let (vp, vr) = self.chamber_volumes(name, length)?;
         let areas = cylinder_areas(self.bore, self.rod_diameter);
-        Ok(oil_spring_stiffness(self.bulk_modulus, areas, [vp, vr]))
+        let k = oil_spring_stiffness(self.bulk_modulus, areas, [vp, vr]);
+        if !k.is_finite() {
+            return Err(Error::invalid(
+                format!("{name}.stiffness"),
+                k,
+                "the oil-spring stiffness overflows",
+            ));
+        }
+        Ok(k)
     }
 }
 

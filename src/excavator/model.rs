@@ -197,7 +197,8 @@ impl Excavator {
     /// the undamped machine).
     ///
     /// # Errors
-    /// Bad `q`, `qd`; element errors.
+    /// Bad `q`, `qd`; element errors; [`Error::NonFinite`](crate::Error::NonFinite) naming
+    /// `energy` if it overflows.
     pub fn energy(&self, q: &[f64], qd: &[f64]) -> Result<f64> {
         check_finite_slice("qd", qd, self.dof())?;
         let a = self.mass_matrix(q)?;
@@ -207,7 +208,9 @@ impl Excavator {
                 t += 0.5 * qd[i] * a[(i, j)] * qd[j];
             }
         }
-        Ok(t + self.potential(q)?)
+        let e = t + self.potential(q)?;
+        check_finite_slice("energy", core::slice::from_ref(&e), 1)?;
+        Ok(e)
     }
 
     /// A workspace for [`acceleration`](Self::acceleration) (allocate once, reuse).

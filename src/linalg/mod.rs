@@ -7,10 +7,12 @@
 mod cholesky;
 mod complex_lu;
 mod ldlt;
+mod scale;
 
 pub use cholesky::{cholesky_factor_in_place, cholesky_solve_in_place};
 pub use complex_lu::{complex_lu_factor_in_place, complex_lu_solve_in_place};
 pub(crate) use ldlt::{ldlt_factor_into, ldlt_solve_in_place};
+pub(crate) use scale::{exponent, norm2, scale_pow2, SumOfSquares};
 
 /// The SPD test matrix $A = G G^\mathsf{T} + n I$ (column-major, entries O(n)) from a fixed
 /// pseudo-random $G$, for the factorization tests.

@@ -196,7 +196,9 @@ impl DampedEigen {
     ///
     /// # Errors
     /// Those of [`GeneralizedEigen::compute`]; [`Error::DimensionMismatch`] or
-    /// [`Error::NonFinite`] for `c`; [`Error::EigenFailed`] if the QR iteration does not converge.
+    /// [`Error::NonFinite`] for `c`; [`Error::EigenFailed`] if the QR iteration does not converge;
+    /// [`Error::NonFinite`] naming the pole or shape if one overflows although the inputs are
+    /// finite.
     pub fn compute(
         &mut self,
         m: MatRef<'_, f64>,
@@ -406,6 +408,30 @@ impl DampedEigen {
                     }
                     self.shape_re[best + dst * n] = pabs / norm2.sqrt();
                     self.shape_im[best + dst * n] = 0.0;
+                }
+            }
+        }
+        // The inputs were finite: anything else is the algorithm's own overflow (C̃ = ΦᵀCΦ, the
+        // state matrix, |s|), reported rather than returned.
+        for (i, p) in self.poles.iter().enumerate() {
+            for value in [p.re, p.im, p.natural_frequency()] {
+                if !value.is_finite() {
+                    return Err(Error::NonFinite {
+                        what: "damped pole (overflows)",
+                        index: i,
+                        value,
+                    });
+                }
+            }
+        }
+        if shapes {
+            for part in [&self.shape_re, &self.shape_im] {
+                if let Some(i) = part.iter().position(|x| !x.is_finite()) {
+                    return Err(Error::NonFinite {
+                        what: "damped mode shape (overflows)",
+                        index: i,
+                        value: part[i],
+                    });
                 }
             }
         }

@@ -214,7 +214,7 @@ impl FrfSolver {
     /// [`Error::InvalidParameter`] if `f_hz` is negative or not finite;
     /// [`Error::DimensionMismatch`] if `out.len() != m`; [`Error::SingularMatrix`] if
     /// $K - \omega^2 M + \mathrm{i}\omega C$ is singular (an undamped natural frequency, or a
-    /// rigid-body mode at $f = 0$).
+    /// rigid-body mode at $f = 0$); [`Error::NonFinite`] if the response overflows.
     pub fn evaluate(&mut self, f_hz: f64, out: &mut [c64]) -> Result<()> {
         crate::error::check_non_negative("f_hz", f_hz)?;
         if out.len() != self.n_out {
@@ -252,6 +252,19 @@ impl FrfSolver {
                 s += x * self.output[i + j * self.n_out];
             }
             *y = s * factor;
+        }
+        // The inputs were finite: a non-finite response is an overflow (an extreme frequency
+        // or extreme matrices), reported rather than returned.
+        for (i, y) in out.iter().enumerate() {
+            for value in [y.re, y.im] {
+                if !value.is_finite() {
+                    return Err(Error::NonFinite {
+                        what: "FRF response (overflows)",
+                        index: i,
+                        value,
+                    });
+                }
+            }
         }
         Ok(())
     }

@@ -31,12 +31,25 @@
 //! \kappa(M)$). The Cholesky factorization is invariant to a diagonal scaling of $M$, so for an
 //! $M$ that is ill-conditioned only by its units (kg next to kg·m²) $V^\mathsf{T} M V = I$ still
 //! holds to rounding (tested up to $\kappa(M) = 10^{10}$).
+//!
+//! Extreme units. Before the reduction the pair is balanced by powers of two, which is exact:
+//! $M' = D M D$ with $D = \operatorname{diag}(2^{a_i})$, $M'_{ii} \in [1, 4)$, and
+//! $K' = 2^{c}\, D K D$ with $\max |K'_{ij}| \in [1, 2)$. Then $K' w = \lambda' M' w$ with
+//! $\lambda = 2^{-c}\lambda'$ and $v = D w$. In the normal floating-point range this changes no
+//! bit of the result (the Cholesky factor of $DMD$ is $D L$, and $L^{-1} K L^{-\mathsf{T}}$ is
+//! unchanged); it keeps the intermediate quantities (the reduced matrix, the squares inside
+//! the solvers and the residual) of order one, so any pair whose entries are finite doubles —
+//! subnormals to `f64::MAX`, and each coordinate in its own units — is solved as accurately as
+//! the same pair in units of order one. An eigenvalue whose magnitude exceeds `f64::MAX`
+//! (e.g. $M = 10^{-300}$, $K = 1.7\cdot10^{298}$: $\lambda = 1.7\cdot10^{598}$) is an
+//! [`Error::NonFinite`], never an infinite result; one below the subnormal range becomes 0
+//! (an absolute error far below the bound above).
 
 use super::input::{load_symmetric, SYMMETRY_TOLERANCE};
 use super::jacobi::jacobi_eigen;
 use super::tridiagonal::tridiagonal_ql;
 use crate::error::{Error, Result};
-use crate::linalg::cholesky_factor_in_place;
+use crate::linalg::{cholesky_factor_in_place, exponent, scale_pow2, SumOfSquares};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::{ColMut, MatMut, MatRef, Par};
@@ -107,8 +120,14 @@ pub struct GeneralizedEigen {
     symmetry_tolerance: f64,
     /// Symmetrized M, column-major.
     m: Vec<f64>,
-    /// Symmetrized K, column-major.
+    /// The balanced $M' = D M D$, column-major.
+    ms: Vec<f64>,
+    /// Symmetrized K, then balanced in place to $K' = 2^c D K D$, column-major.
     k: Vec<f64>,
+    /// The exponents $a_i$ of $D = \operatorname{diag}(2^{a_i})$.
+    shift: Vec<i32>,
+    /// The exponent $c$ of $K$'s common scale.
+    kshift: i32,
     /// Cholesky factor L of M (lower triangle), column-major.
     l: Vec<f64>,
     /// Reciprocals of the diagonal of L.
@@ -125,6 +144,8 @@ pub struct GeneralizedEigen {
     values: Vec<f64>,
     /// Sorted M-orthonormal eigenvectors, column-major.
     vectors: Vec<f64>,
+    /// The same of the balanced pair ($w = D^{-1} v$), for the residuals.
+    balanced_vectors: Vec<f64>,
     /// faer scratch (empty when Jacobi is used).
     mem: MemBuffer,
     computed: Computed,
@@ -153,7 +174,10 @@ impl GeneralizedEigen {
             method,
             symmetry_tolerance: SYMMETRY_TOLERANCE,
             m: vec![0.0; n * n],
+            ms: vec![0.0; n * n],
             k: vec![0.0; n * n],
+            shift: vec![0; n],
+            kshift: 0,
             l: vec![0.0; n * n],
             linv: vec![0.0; n],
             c: vec![0.0; n * n],
@@ -162,6 +186,7 @@ impl GeneralizedEigen {
             order: (0..n).collect(),
             values: vec![0.0; n],
             vectors: vec![0.0; n * n],
+            balanced_vectors: vec![0.0; n * n],
             mem: MemBuffer::new(req),
             computed: Computed::Nothing,
         }
@@ -203,14 +228,17 @@ impl GeneralizedEigen {
     ///   [`SYMMETRY_TOLERANCE`]);
     /// - [`Error::NotPositiveDefinite`] if a Cholesky pivot of `M` is not above
     ///   `n·ε` times its diagonal entry (M singular or indefinite to working precision);
-    /// - [`Error::EigenFailed`] if the eigen-solver does not converge.
+    /// - [`Error::EigenFailed`] if the eigen-solver does not converge;
+    /// - [`Error::NonFinite`] naming the eigenvalue (or eigenvector) if one is too large for a
+    ///   double although the inputs are finite (see the module docs on extreme units).
     pub fn compute(&mut self, m: MatRef<'_, f64>, k: MatRef<'_, f64>, vectors: bool) -> Result<()> {
         self.computed = Computed::Nothing;
         let n = self.n;
         let tol = self.symmetry_tolerance;
         load_symmetric("M", m, n, tol, &mut self.m)?;
         load_symmetric("K", k, n, tol, &mut self.k)?;
-        cholesky(n, &self.m, &mut self.l, &mut self.linv)?;
+        self.balance();
+        cholesky(n, &self.ms, &mut self.l, &mut self.linv)?;
         reduce(n, &self.l, &self.linv, &self.k, &mut self.c);
         if self.method.uses_faer(n) {
             let c = MatRef::from_column_major_slice(&self.c, n, n);
@@ -255,13 +283,32 @@ impl GeneralizedEigen {
         self.order
             .sort_unstable_by(|&a, &b| raw[a].total_cmp(&raw[b]).then(a.cmp(&b)));
         for (dst, &src) in self.order.iter().enumerate() {
-            self.values[dst] = raw[src];
+            let value = scale_pow2(raw[src], -self.kshift);
+            if !value.is_finite() {
+                return Err(Error::NonFinite {
+                    what: "eigenvalue ω² of K v = ω² M v (overflows)",
+                    index: dst,
+                    value,
+                });
+            }
+            self.values[dst] = value;
         }
         if vectors {
             for (dst, &src) in self.order.iter().enumerate() {
+                let w = &mut self.balanced_vectors[dst * n..(dst + 1) * n];
+                w.copy_from_slice(&self.y[src * n..(src + 1) * n]);
+                back_substitute(n, &self.l, &self.linv, w);
                 let col = &mut self.vectors[dst * n..(dst + 1) * n];
-                col.copy_from_slice(&self.y[src * n..(src + 1) * n]);
-                back_substitute(n, &self.l, &self.linv, col);
+                for (i, (v, &wi)) in col.iter_mut().zip(w.iter()).enumerate() {
+                    *v = scale_pow2(wi, self.shift[i]);
+                    if !v.is_finite() {
+                        return Err(Error::NonFinite {
+                            what: "eigenvector of K v = ω² M v (overflows)",
+                            index: i + dst * n,
+                            value: *v,
+                        });
+                    }
+                }
             }
             self.computed = Computed::ValuesAndVectors;
         } else {
@@ -301,22 +348,65 @@ impl GeneralizedEigen {
     ///
     /// $$ r_i = \frac{\|K v_i - \lambda_i M v_i\|_2}{\|v_i\|_2}, $$
     ///
-    /// i.e. the residual of the unit-2-norm eigenvector, in the units of $K$. Allocates nothing.
+    /// i.e. the residual of the unit-2-norm eigenvector, in the units of $K$. Evaluated on the
+    /// balanced pair, $K v - \lambda M v = 2^{-c} D^{-1}(K' w - \lambda' M' w)$, so it neither
+    /// overflows nor underflows where the pair's units are extreme. It is +∞ only where the
+    /// residual itself exceeds `f64::MAX` (a badly conditioned $M$ in extreme units, e.g.
+    /// $\kappa(M) = 10^{46}$ beside $\lVert K\rVert = 10^{308}$: the eigenvalues then carry no
+    /// accuracy, and [`ModalAnalysis`](super::ModalAnalysis) reports the mode residual as an
+    /// error). Allocates nothing.
     /// `None` if vectors were not computed or `i >= n`.
     pub fn residual(&self, i: usize) -> Option<f64> {
         let v = self.eigenvector(i)?;
         let n = self.n;
-        let lam = self.values[i];
-        let mut r2 = 0.0;
+        let w = &self.balanced_vectors[i * n..(i + 1) * n];
+        let lam = self.raw[self.order[i]];
+        let mut r = SumOfSquares::new();
         for row in 0..n {
             let mut s = 0.0;
-            for (col, &vc) in v.iter().enumerate() {
-                s += (self.k[row + col * n] - lam * self.m[row + col * n]) * vc;
+            for (col, &wc) in w.iter().enumerate() {
+                s += (self.k[row + col * n] - lam * self.ms[row + col * n]) * wc;
             }
-            r2 += s * s;
+            r.add(scale_pow2(s, -self.shift[row] - self.kshift));
         }
-        let v2: f64 = v.iter().map(|x| x * x).sum();
-        Some((r2 / v2).sqrt())
+        let mut vn = SumOfSquares::new();
+        for &x in v {
+            vn.add(x);
+        }
+        Some(r.norm() / vn.norm())
+    }
+
+    /// Balances the loaded pair by powers of two (module docs): `ms` $= DMD$ with unit-order
+    /// diagonal, `k` $= 2^c DKD$ with its largest entry in $[1, 2)$. A non-positive diagonal
+    /// entry of $M$ keeps $a_i = 0$ (the Cholesky factorization then reports it).
+    fn balance(&mut self) {
+        let n = self.n;
+        for (i, a) in self.shift.iter_mut().enumerate() {
+            let d = self.m[i + i * n];
+            *a = if d > 0.0 {
+                -exponent(d).div_euclid(2)
+            } else {
+                0
+            };
+        }
+        let mut top = i32::MIN;
+        for j in 0..n {
+            for i in 0..n {
+                let e = self.shift[i] + self.shift[j];
+                self.ms[i + j * n] = scale_pow2(self.m[i + j * n], e);
+                let x = self.k[i + j * n];
+                if x != 0.0 {
+                    top = top.max(exponent(x) + e);
+                }
+            }
+        }
+        self.kshift = if top == i32::MIN { 0 } else { -top };
+        for j in 0..n {
+            for i in 0..n {
+                let e = self.shift[i] + self.shift[j] + self.kshift;
+                self.k[i + j * n] = scale_pow2(self.k[i + j * n], e);
+            }
+        }
     }
 }
 

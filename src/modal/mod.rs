@@ -67,5 +67,6 @@ pub use frf::{
 };
 pub use frozen::{frozen_state_analysis, FrozenState, FrozenStateTable};
 pub use gevd::{EigenMethod, GeneralizedEigen, SMALL_DIM_MAX};
+pub(crate) use input::check_finite_mat as check_finite_matrix;
 pub use input::SYMMETRY_TOLERANCE;
 pub use undamped::{ModalAnalysis, Mode, Participation};

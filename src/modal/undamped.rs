@@ -19,6 +19,30 @@ pub struct Mode {
 }
 
 impl Mode {
+    /// [`Error::NonFinite`] naming the first quantity of mode `i` that overflowed (the inputs
+    /// were finite, so this is the algorithm's own overflow, reported rather than returned).
+    fn check_finite(&self, i: usize) -> Result<()> {
+        let n = self.shape.len();
+        let fields: [(&'static str, &[f64]); 5] = [
+            ("mode ω²", core::slice::from_ref(&self.omega_squared)),
+            ("mode shape", &self.shape),
+            ("mass-normalized mode shape", &self.mass_normalized),
+            ("mode kinetic-energy shares", &self.energy_shares),
+            ("mode residual", core::slice::from_ref(&self.residual)),
+        ];
+        for (what, values) in fields {
+            if let Some(j) = values.iter().position(|x| !x.is_finite()) {
+                let stride = if values.len() == 1 { 1 } else { n };
+                return Err(Error::NonFinite {
+                    what,
+                    index: i * stride + j,
+                    value: values[j],
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// The eigenvalue $\omega^2$ of $K v = \omega^2 M v$ (rad²/s²); negative for a divergent mode.
     pub fn omega_squared(&self) -> f64 {
         self.omega_squared
@@ -124,7 +148,7 @@ impl ModalAnalysis {
             let v = ws.eigenvector(i).ok_or(Error::EigenFailed {
                 what: "generalized eigenvectors",
             })?;
-            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let norm = crate::linalg::norm2(v);
             // Sign: the largest |component| positive (first such index on ties).
             let mut imax = 0;
             for (j, x) in v.iter().enumerate() {
@@ -149,14 +173,16 @@ impl ModalAnalysis {
                     dominant = j;
                 }
             }
-            modes.push(Mode {
+            let mode = Mode {
                 omega_squared: ws.eigenvalues()[i],
                 shape,
                 mass_normalized,
                 energy_shares,
                 dominant,
                 residual: ws.residual(i).unwrap_or(f64::NAN),
-            });
+            };
+            mode.check_finite(i)?;
+            modes.push(mode);
         }
         Ok(ModalAnalysis {
             n,
@@ -226,11 +252,19 @@ impl ModalAnalysis {
     ///
     /// # Errors
     /// [`Error::DimensionMismatch`] or [`Error::NonFinite`] for a bad `r`;
-    /// [`Error::InvalidParameter`] if $r^\mathsf{T} M r = 0$ (i.e. `r = 0`).
+    /// [`Error::InvalidParameter`] if $r^\mathsf{T} M r = 0$ (i.e. `r = 0`); [`Error::NonFinite`]
+    /// if $r^\mathsf{T} M r$ or a participation overflows.
     pub fn participation(&self, r: &[f64]) -> Result<Vec<Participation>> {
         check_vector("influence vector", r, self.n)?;
         let mr = mat_vec(self.n, &self.mass, r);
         let total = dot(r, &mr);
+        if !total.is_finite() {
+            return Err(Error::NonFinite {
+                what: "rᵀ M r of the influence vector (overflows)",
+                index: 0,
+                value: total,
+            });
+        }
         if total <= 0.0 {
             return Err(Error::invalid(
                 "influence vector",
@@ -238,18 +272,26 @@ impl ModalAnalysis {
                 "rᵀ M r must be positive (r must not be zero)",
             ));
         }
-        Ok(self
-            .modes
-            .iter()
-            .map(|m| {
-                let g = dot(&m.mass_normalized, &mr);
-                Participation {
-                    factor: g,
-                    effective_mass: g * g,
-                    fraction: g * g / total,
+        let mut out = Vec::with_capacity(self.n);
+        for (i, m) in self.modes.iter().enumerate() {
+            let g = dot(&m.mass_normalized, &mr);
+            let p = Participation {
+                factor: g,
+                effective_mass: g * g,
+                fraction: g * g / total,
+            };
+            for value in [p.factor, p.effective_mass, p.fraction] {
+                if !value.is_finite() {
+                    return Err(Error::NonFinite {
+                        what: "modal participation of the influence vector (overflows)",
+                        index: i,
+                        value,
+                    });
                 }
-            })
-            .collect())
+            }
+            out.push(p);
+        }
+        Ok(out)
     }
 }
 

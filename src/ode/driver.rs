@@ -199,6 +199,13 @@ where
                     } else {
                         debug_assert!(tg > t_prev);
                         stepper.interpolate_into(tg, &mut buf)?;
+                        if let Some(index) = buf.iter().position(|v| !v.is_finite()) {
+                            return Err(Error::Diverged {
+                                t: tg,
+                                index,
+                                value: buf[index],
+                            });
+                        }
                         sol.push(tg, &buf);
                     }
                     gi += 1;

@@ -219,7 +219,9 @@ impl<const S: usize> EmbeddedCore<S> {
             sum += (ev / self.scale(*xm, *xn)).powi(2);
         }
         let err = if n == 0 { 0.0 } else { (sum / n as f64).sqrt() };
-        if !err.is_finite() {
+        // A candidate that overflowed can still give a finite (zero) error estimate, its scale
+        // being infinite: test it as well.
+        if !err.is_finite() || self.xs.iter().any(|v| !v.is_finite()) {
             let (index, value) = self.first_non_finite();
             return Err(Error::Diverged {
                 t: t + h,

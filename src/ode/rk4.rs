@@ -103,6 +103,13 @@ impl Stepper for Rk4 {
         self.stats.rhs_evaluations +=
             explicit_stages(&RK4, system, t, x, h, &mut self.k, &mut self.xs, 0)?;
         accumulate(x, h, &RK4.b, &self.k);
+        if let Some(index) = x.iter().position(|v| !v.is_finite()) {
+            return Err(crate::Error::Diverged {
+                t: t + h,
+                index,
+                value: x[index],
+            });
+        }
         self.stats.accepted += 1;
         Ok(StepOutcome {
             accepted: true,

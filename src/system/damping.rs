@@ -11,7 +11,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// (`dof × dof`); the damping forces are exactly $-C(q)\dot q$. Allocation-free.
     ///
     /// # Errors
-    /// Bad `q`, workspace or `out` shape; element geometry errors.
+    /// Bad `q`, workspace or `out` shape; element geometry errors; `NonFinite` naming the
+    /// damping matrix if it overflows.
     pub fn damping_matrix_into(
         &self,
         ws: &mut SystemWorkspace,
@@ -25,6 +26,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         for e in &self.elements {
             e.add_damping(&self.chain, &ws.dynamics, q, &mut ws.elements, &mut ws.mat)?;
         }
+        check_finite_slice("damping matrix C", &ws.mat, ws.mat.len())?;
         out.copy_from(MatRef::from_column_major_slice(&ws.mat, n, n));
         Ok(())
     }
@@ -45,7 +47,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// argument is validated and keeps room for velocity-dependent loads.) Allocation-free.
     ///
     /// # Errors
-    /// Bad `t`, `q`, `qd`, `d` length or workspace; a force law returning a non-finite vector.
+    /// Bad `t`, `q`, `qd`, `d` length or workspace; a force law returning a non-finite vector;
+    /// `NonFinite` naming the generalized forces if they overflow.
     pub fn generalized_forces_into(
         &self,
         ws: &mut SystemWorkspace,
@@ -62,7 +65,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         for e in &self.elements {
             e.add_generalized_force(&self.chain, &ws.dynamics, t, &mut ws.elements, d)?;
         }
-        Ok(())
+        // Finite inputs: a non-finite load is an overflow (a force 1e308 N at a far point).
+        check_finite_slice("generalized forces D", d, d.len())
     }
 
     /// $D(t, q, \dot q)$ (allocating convenience).

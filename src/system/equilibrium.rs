@@ -198,6 +198,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
                 }
             }
         }
+        check_finite_slice("equilibrium q*", &q, n)?;
+        check_finite_slice("equilibrium residual", &[pt.gnorm], 1)?;
         self.check_stable(&mut ws, &q)?;
         Ok(Equilibrium {
             q,
@@ -230,6 +232,9 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
 
 /// Eigenvalues (ascending) and eigenvectors of a symmetric matrix.
 fn eigen(b: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>)> {
+    for j in 0..b.ncols() {
+        check_finite_slice("rigidity matrix B", b.col_as_slice(j), b.nrows())?;
+    }
     let e = b
         .self_adjoint_eigen(Side::Lower)
         .map_err(|_| Error::EigenFailed {

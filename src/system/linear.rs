@@ -37,7 +37,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// $\dot q = 0$ the velocity-quadratic Coriolis forces have no linear part.)
     ///
     /// # Errors
-    /// Bad `q`; element errors; errors of the inertia matrix.
+    /// Bad `q`; element errors; errors of the inertia matrix; [`Error::NonFinite`] naming the
+    /// matrix if one overflows.
     pub fn linearize(&self, q: &[f64], choice: StiffnessChoice) -> Result<LinearModel> {
         let n = self.dof();
         let mut ws = self.workspace();
@@ -55,6 +56,14 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         let d = self.generalized_forces(0.0, q, &zero)?;
         let g = self.potential_gradient(q)?;
         let forcing = Mat::from_fn(n, 1, |i, _| d[i] - g[i]);
+        for (what, m) in [
+            ("linear model M", &mass),
+            ("linear model C", &damping),
+            ("linear model K", &stiffness),
+            ("linear model forcing", &forcing),
+        ] {
+            crate::modal::check_finite_matrix(what, m.as_ref())?;
+        }
         Ok(LinearModel {
             mass,
             damping,

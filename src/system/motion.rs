@@ -31,7 +31,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// `f` (everything on the right of $A\ddot q + c + g = \dots$). Allocation-free.
     ///
     /// # Errors
-    /// Bad inputs or workspace; element errors.
+    /// Bad inputs or workspace; element errors; [`Error::NonFinite`](crate::Error::NonFinite)
+    /// naming the element forces if they overflow.
     pub fn element_forces_into(
         &self,
         ws: &mut SystemWorkspace,
@@ -46,7 +47,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         self.prepare(ws, q)?;
         self.element_forces(ws, t, q, qd)?;
         f.copy_from_slice(&ws.force);
-        Ok(())
+        // Finite inputs: a non-finite force is an overflow (a stiffness of 1e308), reported.
+        check_finite_slice("element forces", f, f.len())
     }
 
     /// Forward dynamics of the whole system:
@@ -79,7 +81,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// `r` (zero for the true accelerations). Allocation-free.
     ///
     /// # Errors
-    /// As [`acceleration`](Self::acceleration).
+    /// As [`acceleration`](Self::acceleration); [`Error::NonFinite`](crate::Error::NonFinite)
+    /// naming the residual if it overflows.
     pub fn residual_into(
         &self,
         ws: &mut SystemWorkspace,
@@ -106,7 +109,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
             }
             *ri = s;
         }
-        Ok(())
+        check_finite_slice("residual", r, n)
     }
 
     /// The residual of the equations of motion (allocating convenience of

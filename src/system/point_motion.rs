@@ -16,7 +16,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     ///
     /// # Errors
     /// Those of [`acceleration`](Self::acceleration) and of
-    /// [`crate::kinematics::point_motion`] (a bad frame index or point).
+    /// [`crate::kinematics::point_motion`] (a bad frame index or point); [`Error::NonFinite`]
+    /// naming the position, velocity or acceleration if it overflows.
     #[allow(clippy::too_many_arguments)]
     pub fn point_motion(
         &self,
@@ -29,7 +30,16 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         qdd: &mut [f64],
     ) -> Result<PointMotion> {
         self.acceleration(ws, t, q, qd, qdd)?;
-        point_motion(&self.chain, &mut ws.dynamics, frame, p_local, q, qd, qdd)
+        let m = point_motion(&self.chain, &mut ws.dynamics, frame, p_local, q, qd, qdd)?;
+        // Finite inputs: a non-finite motion (a point 1e308 m out) is an overflow, reported.
+        for (what, v) in [
+            ("point position", m.position),
+            ("point velocity", m.velocity),
+            ("point acceleration", m.acceleration),
+        ] {
+            crate::error::check_finite_slice(what, &v.to_array(), 3)?;
+        }
+        Ok(m)
     }
 
     /// [`point_motion`](Self::point_motion) along a sampled trajectory: `states` holds one state
@@ -75,7 +85,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     ///
     /// # Errors
     /// Bad `q`; [`Error::DimensionMismatch`] if `frame >= n_frames`; [`Error::NonFinite`] for a
-    /// non-finite point.
+    /// non-finite point, or naming the point Jacobian if it overflows.
     pub fn point_jacobian_matrix(
         &self,
         q: &[f64],
@@ -97,13 +107,15 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         let mut jv = vec![Vec3::zeros(); n];
         point_jacobian(&self.chain, &ws.dynamics, frame, p_local, &mut jv);
         let r = ws.dynamics.world_t_frame(frame).rotation;
-        Ok(Mat::from_fn(3, n, |i, k| {
+        let jac = Mat::from_fn(3, n, |i, k| {
             let col = if frame_axes {
                 r.tr_mul_vec(jv[k])
             } else {
                 jv[k]
             };
             col.to_array()[i]
-        }))
+        });
+        crate::modal::check_finite_matrix("point Jacobian", jac.as_ref())?;
+        Ok(jac)
     }
 }

@@ -2,7 +2,7 @@
 
 use super::{gravity, MechanicalSystem, SystemWorkspace};
 use crate::chain::MultibodyChain;
-use crate::error::{Error, Result};
+use crate::error::{check_finite_slice, Error, Result};
 use faer::{Mat, MatMut, MatRef};
 
 /// Which parts of the potential a routine takes.
@@ -44,6 +44,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
                 v += e.potential(&self.chain, &ws.dynamics, q, &mut ws.elements)?;
             }
         }
+        // Finite inputs, so a non-finite sum is an overflow: reported, not returned.
+        check_finite_slice("potential V(q)", core::slice::from_ref(&v), 1)?;
         Ok(v)
     }
 
@@ -65,7 +67,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
                 e.add_gradient(&self.chain, &ws.dynamics, q, &mut ws.elements, grad)?;
             }
         }
-        Ok(())
+        check_finite_slice("potential gradient ∂V/∂q", grad, grad.len())
     }
 
     /// Fills `ws.mat` with the Hessian of the chosen parts.
@@ -85,7 +87,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
                 e.add_stiffness(&self.chain, &ws.dynamics, q, &mut ws.elements, &mut ws.mat)?;
             }
         }
-        Ok(())
+        check_finite_slice("rigidity matrix B", &ws.mat, ws.mat.len())
     }
 
     fn hessian_into(
@@ -113,7 +115,9 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// Total potential $V(q) = V_g + V_{el}$, J. Allocation-free.
     ///
     /// # Errors
-    /// Bad `q` or workspace; element geometry errors (coinciding points, a cylinder out of stroke).
+    /// Bad `q` or workspace; element geometry errors (coinciding points, a cylinder out of stroke);
+    /// [`Error::NonFinite`] naming the potential (its gradient, the rigidity matrix for those
+    /// routines) if it overflows.
     pub fn potential_with(&self, ws: &mut SystemWorkspace, q: &[f64]) -> Result<f64> {
         self.potential_parts(ws, q, Parts::ALL)
     }

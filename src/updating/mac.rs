@@ -3,19 +3,19 @@
 /// The modal assurance criterion
 /// $\mathrm{MAC}(a, b) = (a^\mathsf{T}b)^2 / \big((a^\mathsf{T}a)(b^\mathsf{T}b)\big) \in \lbrack 0, 1\rbrack$:
 /// 1 for parallel shapes (whatever their scale and sign), 0 for orthogonal ones; 0 if either
-/// shape is zero or the lengths differ.
+/// shape is zero or the lengths differ, or a shape is not finite. Evaluated on the shapes
+/// divided by their norms (formed without overflow), so shapes of any magnitude give the same
+/// MAC as at unit scale.
 pub fn mac(a: &[f64], b: &[f64]) -> f64 {
     if a.len() != b.len() {
         return 0.0;
     }
-    let ab: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
-    let aa: f64 = a.iter().map(|x| x * x).sum();
-    let bb: f64 = b.iter().map(|x| x * x).sum();
-    if aa > 0.0 && bb > 0.0 {
-        (ab * ab / (aa * bb)).min(1.0)
-    } else {
-        0.0
+    let (na, nb) = (crate::linalg::norm2(a), crate::linalg::norm2(b));
+    if !(na > 0.0 && nb > 0.0 && na.is_finite() && nb.is_finite()) {
+        return 0.0;
     }
+    let ab: f64 = a.iter().zip(b).map(|(x, y)| (x / na) * (y / nb)).sum();
+    (ab * ab).min(1.0)
 }
 
 /// The index of the shape in `shapes` with the largest MAC against `target`, and that MAC.

@@ -24,6 +24,7 @@
 use core::fmt;
 
 use crate::error::{check_positive, Error, Result};
+use crate::linalg::{exponent, norm2, scale_pow2, SumOfSquares};
 
 use super::filter::WeightingFilter;
 use super::signal::Signal;
@@ -36,10 +37,18 @@ pub const RUNNING_RMS_TAU: f64 = 1.0;
 /// Eight hours in seconds, the reference duration $T_0$ of $A(8)$.
 pub const EIGHT_HOURS: f64 = 8.0 * 3600.0;
 
-/// Weighted r.m.s. $a_w$ of an (already weighted) signal.
+/// Weighted r.m.s. $a_w$ of an (already weighted) signal. Finite for every [`Signal`] (it is at
+/// most the largest sample; the squares are formed without overflow).
 pub fn rms(signal: &Signal<'_>) -> f64 {
     let s = signal.samples();
-    (s.iter().map(|x| x * x).sum::<f64>() / s.len() as f64).sqrt()
+    // On the samples scaled by 2^−e (exact): the r.m.s. is at most the largest sample, so it
+    // is finite, and neither the norm nor the division overflows on the way.
+    let e = signal_exponent(s);
+    let mut sum = SumOfSquares::new();
+    for x in s {
+        sum.add(scale_pow2(*x, -e));
+    }
+    scale_pow2(sum.norm() / (s.len() as f64).sqrt(), e)
 }
 
 /// The largest absolute sample value.
@@ -62,13 +71,25 @@ pub fn crest_factor(signal: &Signal<'_>) -> Result<f64> {
     }
 }
 
-/// Vibration dose value $(\int a_w^4\,dt)^{1/4}$ in m/s^1.75.
+/// Vibration dose value $(\int a_w^4\,dt)^{1/4}$ in m/s^1.75. The fourth powers are formed on
+/// scaled samples, so the result is +∞ only if the dose itself exceeds `f64::MAX`
+/// ([`AxisExposure::from_weighted`] reports that as an error).
 pub fn vdv(signal: &Signal<'_>) -> f64 {
     let s = signal.samples();
-    (s.iter().map(|x| (x * x) * (x * x)).sum::<f64>() * signal.dt()).powf(0.25)
+    // On the samples scaled by 2^−e (exact) so that the fourth powers neither overflow nor
+    // underflow; the scale is undone on the result.
+    let e = signal_exponent(s);
+    let sum: f64 = s.iter().map(|x| scale_pow2(*x, -e).powi(4)).sum();
+    scale_pow2(sum.powf(0.25) * signal.dt().powf(0.25), e)
 }
 
 /// Number of samples of a running-r.m.s. window of `tau` seconds.
+/// The exponent of the largest sample's magnitude: the metrics run on the samples scaled by
+/// $2^{-e}$, exactly, so that their squares and fourth powers stay of order one.
+fn signal_exponent(x: &[f64]) -> i32 {
+    exponent(x.iter().fold(0.0_f64, |m, v| m.max(v.abs())))
+}
+
 fn window_len(signal: &Signal<'_>, tau: f64) -> Result<usize> {
     check_positive("tau", tau)?;
     let n = (tau / signal.dt()).round();
@@ -111,18 +132,21 @@ pub fn running_rms(signal: &Signal<'_>, tau: f64, out: &mut [f64]) -> Result<()>
 /// Calls `sink(i, running r.m.s. at sample i)` for every sample; window of `n` samples.
 fn running_rms_each(x: &[f64], n: usize, mut sink: impl FnMut(usize, f64)) {
     let denom = n as f64;
+    // Squares of the samples scaled by 2^−e (exact): no overflow or underflow of the sums.
+    let e = signal_exponent(x);
+    let sq = |v: f64| scale_pow2(v, -e).powi(2);
     let mut sum = 0.0;
     for i in 0..x.len() {
-        sum += x[i] * x[i];
+        sum += sq(x[i]);
         if i >= n {
-            sum -= x[i - n] * x[i - n];
+            sum -= sq(x[i - n]);
         }
         if (i + 1) % n == 0 {
             // Exact recomputation over the window ending at i.
             let lo = (i + 1).saturating_sub(n);
-            sum = x[lo..=i].iter().map(|v| v * v).sum();
+            sum = x[lo..=i].iter().map(|&v| sq(v)).sum();
         }
-        sink(i, (sum.max(0.0) / denom).sqrt());
+        sink(i, scale_pow2((sum.max(0.0) / denom).sqrt(), e));
     }
 }
 
@@ -164,18 +188,27 @@ impl AxisExposure {
     /// The metrics of an already weighted signal. Allocates nothing.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] if the signal's interval exceeds [`RUNNING_RMS_TAU`].
+    /// [`Error::InvalidParameter`] if the signal's interval exceeds [`RUNNING_RMS_TAU`];
+    /// [`Error::NonFinite`] naming the metric if one overflows.
     pub fn from_weighted(signal: &Signal<'_>) -> Result<Self> {
         let a_w = rms(signal);
         let pk = peak(signal);
-        Ok(AxisExposure {
+        let exposure = AxisExposure {
             a_w,
             peak: pk,
             crest_factor: (a_w > 0.0).then(|| pk / a_w),
             mtvv: mtvv(signal, RUNNING_RMS_TAU)?.0,
             vdv: vdv(signal),
             duration: signal.duration(),
-        })
+        };
+        for (what, value) in [
+            ("crest factor", exposure.crest_factor.unwrap_or(0.0)),
+            ("VDV", exposure.vdv),
+            ("signal duration", exposure.duration),
+        ] {
+            finite_metric(what, value)?;
+        }
+        Ok(exposure)
     }
 
     /// Weights the unweighted acceleration `signal` with `weighting` (digital filter from zero
@@ -291,11 +324,25 @@ impl fmt::Display for ExposureVerdict {
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] if `k_a_w` is negative or `exposure_duration_s` is not positive
-/// (both must be finite).
+/// (both must be finite); [`Error::NonFinite`] naming `A(8)` if it overflows.
 pub fn daily_exposure_a8(k_a_w: f64, exposure_duration_s: f64) -> Result<f64> {
     crate::error::check_non_negative("k_a_w", k_a_w)?;
     check_positive("exposure_duration_s", exposure_duration_s)?;
-    Ok(k_a_w * (exposure_duration_s / EIGHT_HOURS).sqrt())
+    finite_metric("A(8)", k_a_w * (exposure_duration_s / EIGHT_HOURS).sqrt())
+}
+
+/// `Ok(value)` if finite, else [`Error::NonFinite`] naming the metric: the inputs were finite,
+/// so the metric itself overflowed.
+fn finite_metric(what: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite {
+            what,
+            index: 0,
+            value,
+        })
+    }
 }
 
 /// The daily exposure of a three-axis measurement.
@@ -343,23 +390,19 @@ impl TriaxialExposure {
         ]
     }
 
-    /// Vector sum of the weighted r.m.s. values (ISO 2631-1 clause 6.5).
+    /// Vector sum of the weighted r.m.s. values (ISO 2631-1 clause 6.5). Formed without
+    /// overflow of the squares: +∞ only if the sum itself exceeds `f64::MAX`.
     pub fn vector_rms(&self, k: &AxisFactors) -> f64 {
-        self.scaled(k, |a| a.a_w)
-            .iter()
-            .map(|(_, v)| v * v)
-            .sum::<f64>()
-            .sqrt()
+        norm2(&self.scaled(k, |a| a.a_w).map(|(_, v)| v))
     }
 
     /// Total VDV $\left(\sum_j (k_j \mathrm{VDV}_j)^4\right)^{1/4}$ (ISO 2631-1 clauses 6.3.2
     /// and 6.5).
     pub fn vector_vdv(&self, k: &AxisFactors) -> f64 {
-        self.scaled(k, |a| a.vdv)
-            .iter()
-            .map(|(_, v)| v.powi(4))
-            .sum::<f64>()
-            .powf(0.25)
+        let v = self.scaled(k, |a| a.vdv).map(|(_, v)| v);
+        let e = signal_exponent(&v);
+        let sum: f64 = v.iter().map(|x| scale_pow2(*x, -e).powi(4)).sum();
+        scale_pow2(sum.powf(0.25), e)
     }
 
     /// The daily exposure for `exposure_duration_s` seconds of this vibration a day
@@ -367,7 +410,8 @@ impl TriaxialExposure {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if `exposure_duration_s` is not finite and positive, or a
-    /// factor of `k` is negative or not finite.
+    /// factor of `k` is negative or not finite; [`Error::NonFinite`] naming the daily value
+    /// that overflows.
     pub fn daily(&self, k: &AxisFactors, exposure_duration_s: f64) -> Result<DailyExposure> {
         check_positive("exposure_duration_s", exposure_duration_s)?;
         for (name, v) in [("k.kx", k.kx), ("k.ky", k.ky), ("k.kz", k.kz)] {
@@ -383,6 +427,7 @@ impl TriaxialExposure {
         let (vdv_axis, kv) =
             argmax(self.scaled(k, |a| a.vdv * (exposure_duration_s / a.duration).powf(0.25)));
         let a8 = daily_exposure_a8(ka, exposure_duration_s)?;
+        finite_metric("daily VDV", kv)?;
         Ok(DailyExposure {
             a8,
             a8_axis,

@@ -37,13 +37,15 @@ pub fn weighted_magnitude(frf: &Frf, output: usize, weighting: Weighting) -> Res
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] for a negative or non-finite frequency or amplitude; the
-/// errors of `magnitude_at`.
+/// errors of `magnitude_at`; [`Error::NonFinite`] if the r.m.s. overflows.
 pub fn periodic_weighted_rms(
     harmonics: &[(f64, f64)],
     weighting: Weighting,
     mut magnitude_at: impl FnMut(f64) -> Result<f64>,
 ) -> Result<f64> {
-    let mut sum = 0.0;
+    // Σ ½x² kept scaled, so that neither the squares of large amplitudes overflow nor those
+    // of small ones underflow.
+    let mut sum = crate::linalg::SumOfSquares::new();
     for (k, &(f, a)) in harmonics.iter().enumerate() {
         crate::error::check_non_negative(&format!("harmonics[{k}].frequency"), f)?;
         crate::error::check_finite(&format!("harmonics[{k}].amplitude"), a)?;
@@ -55,8 +57,15 @@ pub fn periodic_weighted_rms(
                 "the response magnitude must be finite",
             ));
         }
-        let x = g * weighting.magnitude(f) * a;
-        sum += 0.5 * x * x;
+        sum.add(g * weighting.magnitude(f) * a);
     }
-    Ok(sum.sqrt())
+    let rms = sum.norm() * 0.5_f64.sqrt();
+    if !rms.is_finite() {
+        return Err(Error::NonFinite {
+            what: "periodic weighted r.m.s. (overflows)",
+            index: 0,
+            value: rms,
+        });
+    }
+    Ok(rms)
 }

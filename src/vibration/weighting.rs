@@ -76,7 +76,26 @@ pub struct AnalogSection {
 
 impl AnalogSection {
     /// The section's complex response at $s$.
+    ///
+    /// For $|s| > 1$ both polynomials are evaluated in $z = 1/s$,
+    /// $(b_2 + b_1 z + b_0 z^2)/(a_2 + a_1 z + a_0 z^2)$, so that $s^2$ cannot overflow: the
+    /// response is finite at any finite $s$ (and tends to $b_2/a_2$ as $|s| \to \infty$).
     pub fn eval(&self, s: c64) -> c64 {
+        let m = s.re.abs().max(s.im.abs());
+        if m > 1.0 {
+            // 1/s without overflow: s = m (r + i j), 1/s = (r − i j) / (m (r² + i²)).
+            let z = if m.is_finite() {
+                let (r, i) = (s.re / m, s.im / m);
+                let d = m * (r * r + i * i);
+                c64::new(r / d, -i / d)
+            } else {
+                // |s| = ∞ (e.g. 2π f for f near f64::MAX): the limit b₂/a₂.
+                c64::new(0.0, 0.0)
+            };
+            let num = c64::new(self.b[2], 0.0) + z * (c64::new(self.b[1], 0.0) + z * self.b[0]);
+            let den = c64::new(self.a[2], 0.0) + z * (c64::new(self.a[1], 0.0) + z * self.a[0]);
+            return num / den;
+        }
         let num = c64::new(self.b[0], 0.0) + s * (c64::new(self.b[1], 0.0) + s * self.b[2]);
         let den = c64::new(self.a[0], 0.0) + s * (c64::new(self.a[1], 0.0) + s * self.a[2]);
         num / den
@@ -308,8 +327,9 @@ impl Weighting {
 
     /// The weighting factor $|W(\mathrm{j}2\pi f)|$ at `f_hz` (Hz), band limiting included.
     ///
-    /// `f_hz` should be finite (the factor is even in $f$; a NaN or infinite frequency gives NaN);
-    /// [`checked_magnitude`](Self::checked_magnitude) refuses such input instead.
+    /// `f_hz` should be finite (the factor is even in $f$; a NaN frequency gives NaN, an
+    /// infinite one the limit of the band limiting, 0); finite for every finite `f_hz`.
+    /// [`checked_magnitude`](Self::checked_magnitude) refuses non-finite input instead.
     pub fn magnitude(self, f_hz: f64) -> f64 {
         self.params().magnitude(f_hz)
     }
