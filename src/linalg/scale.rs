@@ -129,14 +129,16 @@ mod tests {
 
     #[test]
     fn norm_neither_overflows_nor_underflows() {
-        assert_eq!(norm2(&[3e200, 4e200]), 5e200);
-        assert_eq!(norm2(&[3e-200, 4e-200]), 5e-200);
+        // A few roundings of O(1) ratios: 4 ε relative.
+        let close = |a: f64, b: f64| assert!((a - b).abs() <= 4.0 * f64::EPSILON * b, "{a} {b}");
+        close(norm2(&[3e200, 4e200]), 5e200);
+        close(norm2(&[3e-200, 4e-200]), 5e-200);
         assert_eq!(norm2(&[]), 0.0);
         assert_eq!(norm2(&[0.0, -0.0]), 0.0);
         assert!(norm2(&[1.0, f64::NAN]).is_nan());
         assert_eq!(norm2(&[1.0, f64::INFINITY]), f64::INFINITY);
         assert_eq!(norm2(&[f64::MAX, f64::MAX]), f64::INFINITY);
-        assert_eq!(norm2(&[1e-300, 3e300, 4e300]), 5e300);
+        close(norm2(&[1e-300, 3e300, 4e300]), 5e300);
         assert_eq!(norm2(&[f64::INFINITY, 1.0]), f64::INFINITY);
     }
 }

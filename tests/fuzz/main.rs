@@ -106,7 +106,7 @@ pub fn hostile_matrix(max_n: usize) -> impl Strategy<Value = Mat<f64>> {
     prop_oneof![
         1 => any_shape,
         1 => symmetric,
-        2 => (1..=max_n).prop_flat_map(|n| spd_extreme(n)),
+        2 => (1..=max_n).prop_flat_map(spd_extreme),
     ]
 }
 

@@ -137,11 +137,11 @@ proptest! {
         run("Rk4", &mut Rk4::new(dim), &mut sys, t0, &x0, t_end, &opts)?;
         let adaptive = AdaptiveOptions { rtol, atol, ..AdaptiveOptions::default() };
         let names = &["rtol", "atol"];
-        contract("Dopri5::new", Dopri5::new(dim, adaptive.clone()).map(|_| ()), names)?;
-        if let Ok(mut st) = Dopri5::new(dim, adaptive.clone()) {
+        contract("Dopri5::new", Dopri5::new(dim, adaptive).map(|_| ()), names)?;
+        if let Ok(mut st) = Dopri5::new(dim, adaptive) {
             run("Dopri5", &mut st, &mut sys, t0, &x0, t_end, &opts)?;
         }
-        if let Ok(mut st) = Bs3::new(dim, adaptive.clone()) {
+        if let Ok(mut st) = Bs3::new(dim, adaptive) {
             run("Bs3", &mut st, &mut sys, t0, &x0, t_end, &opts)?;
         }
         contract("AdaptiveOptions::validate", adaptive.validate(), names)?;

@@ -67,7 +67,7 @@ proptest! {
         };
         let model = ExcavatorModel::bth600(&names).unwrap();
         let p: Vec<f64> = model.initial_values().iter().zip(&p_noise).map(|(v, f)| if (0.8..1.25).contains(f) { v * f } else { *f }).collect();
-        let opts = DifferenceOptions { relative_step: step, ..DifferenceOptions::default() };
+        let opts = DifferenceOptions { relative_step: step };
         contract("ParametricModel::matrices", model.matrices(&p).map(|(m, k)| [m, k]), &names_for_errors)?;
         contract("matrix_derivatives (differences)", matrix_derivatives(&model, &p, &opts).map(|d| d.into_iter().map(|d| [d.dm, d.dk]).collect::<Vec<_>>()), &names_for_errors)?;
         if let Some(s) = contract("eigen_sensitivities", eigen_sensitivities(&model, &p, &DifferenceOptions::default()).map(|s| s.values().to_vec()), &names_for_errors)? {

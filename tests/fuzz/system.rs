@@ -9,7 +9,6 @@ use excavator_dynamics::system::SystemWorkspace;
 use excavator_dynamics::system::{EquilibriumOptions, MechanicalSystem, StiffnessChoice};
 use proptest::prelude::*;
 
-#[allow(dead_code)]
 #[path = "../system_common/mod.rs"]
 mod system_common;
 
