@@ -7,11 +7,13 @@
 mod cholesky;
 mod complex_lu;
 mod ltdl;
+mod scale;
 pub(crate) mod topology;
 
 pub use cholesky::{cholesky_factor_in_place, cholesky_solve_in_place};
 pub use complex_lu::{complex_lu_factor_in_place, complex_lu_solve_in_place};
 pub(crate) use ltdl::{ltdl_factor_in_place, ltdl_solve_in_place};
+pub(crate) use scale::{exponent, norm2, scale_pow2, SumOfSquares};
 
 /// The SPD test matrix $A = G G^\mathsf{T} + n I$ (column-major, entries O(n)) from a fixed
 /// pseudo-random $G$, for the factorization tests.
