@@ -73,14 +73,25 @@ fn crba_kernel<P: Parents>(
     let (mass, composite) = (&mut mass[..n * n], &mut composite[..n]);
     if !P::SERIAL {
         mass.fill(0.0);
-    }
-    for (c, seg) in composite.iter_mut().zip(segments) {
-        *c = seg.inertia;
+        for (c, seg) in composite.iter_mut().zip(segments) {
+            *c = seg.inertia;
+        }
     }
     let placed = |k: usize| Placed::new(&segments[k], sin_cos[k], q[k]);
+    // A serial chain's composite is carried from one column to the next in registers.
+    let mut carried = SpatialInertia::zero();
     for k in (0..n).rev() {
         let seg = &segments[k];
-        let mut f = inertia_times_subspace(seg, &composite[k]);
+        let c = if P::SERIAL {
+            if k + 1 == n {
+                seg.inertia
+            } else {
+                carried.add(&seg.inertia)
+            }
+        } else {
+            composite[k]
+        };
+        let mut f = inertia_times_subspace(seg, &c);
         mass[k * n + k] = project(seg, f);
         let mut j = k;
         for i in p.ancestors(k) {
@@ -91,8 +102,12 @@ fn crba_kernel<P: Parents>(
             j = i;
         }
         if let Some(i) = p.parent(k) {
-            let carried = placed(k).inertia_to_parent(&composite[k]);
-            composite[i] = composite[i].add(&carried);
+            let up = placed(k).inertia_to_parent(&c);
+            if P::SERIAL {
+                carried = up;
+            } else {
+                composite[i] = composite[i].add(&up);
+            }
         }
     }
 }
