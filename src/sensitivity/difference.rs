@@ -3,6 +3,7 @@
 
 use super::model::ParametricModel;
 use crate::error::{check_finite_slice, check_positive, Result};
+use crate::modal::check_finite_matrix as check_finite_mat;
 use faer::Mat;
 
 /// Options of the difference of the assembled matrices.
@@ -97,7 +98,9 @@ pub(crate) fn step_for<P: ParametricModel + ?Sized>(model: &P, k: usize, v: f64,
 /// $X' \approx (-X(p+2h) + 8X(p+h) - 8X(p-h) + X(p-2h))/(12h)$ of the assembled matrices.
 ///
 /// # Errors
-/// A bad `p` (length, non-finite) or options; any error of the model at one of the four
+/// A bad `p` (length, non-finite) or options; [`Error::NonFinite`](crate::Error::NonFinite)
+/// if a derivative is not finite (a step so small that it rounds away, or an overflowing
+/// model); any error of the model at one of the four
 /// evaluation points when the central and both one-sided stencils fail (for example a mass
 /// stepped below zero, reported by the model's validation with the parameter's name).
 pub fn matrix_derivatives<P: ParametricModel + ?Sized>(
@@ -130,6 +133,10 @@ pub fn matrix_derivatives<P: ParametricModel + ?Sized>(
             return Err(last_err.expect("a stencil was tried"));
         }
         x[k] = p[k];
+        // A step too small for the parameter's magnitude (or an overflowing model) leaves
+        // NaN or ±∞: an error, not a result.
+        check_finite_mat("dM/dp (difference)", dm.as_ref())?;
+        check_finite_mat("dK/dp (difference)", dk.as_ref())?;
         out.push(MatrixDerivative { dm, dk, step: h });
     }
     Ok(out)
