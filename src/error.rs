@@ -179,9 +179,39 @@ pub enum Error {
         /// The pivot's size (for complex pivots $|\operatorname{Re}| + |\operatorname{Im}|$).
         pivot: f64,
     },
+
+    /// A URDF document cannot be read as a machine (see [`urdf`](crate::urdf)): it is not XML,
+    /// has no `<robot>`, lacks a required element or attribute, has a number that does not
+    /// parse, joints that do not form one tree, an unsupported joint type or an unphysical
+    /// body. The message names the element (`joint "elbow" <axis>`, `link "forearm"`) and, where
+    /// the parser knows it, the line.
+    #[error("URDF {element}{}: {message}", line_suffix(.line))]
+    Urdf {
+        /// The element at fault: its tag and name (`joint "elbow"`), a sub-element after it
+        /// (`joint "elbow" <limit>`), `document` for the document as a whole, or `file …`.
+        element: String,
+        /// The line of the element in the document (1-based), if known.
+        line: Option<u32>,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// ` (line N)`, or nothing.
+fn line_suffix(line: &Option<u32>) -> String {
+    line.map(|l| format!(" (line {l})")).unwrap_or_default()
 }
 
 impl Error {
+    /// An [`Error::Urdf`] on `element` at `line`.
+    pub fn urdf(element: impl Into<String>, line: Option<u32>, message: impl Into<String>) -> Self {
+        Error::Urdf {
+            element: element.into(),
+            line,
+            message: message.into(),
+        }
+    }
+
     /// An [`Error::InvalidParameter`] with the given name, value and reason.
     pub fn invalid(name: impl Into<String>, value: f64, reason: &'static str) -> Self {
         Error::InvalidParameter {

@@ -56,6 +56,8 @@
 //!   [`Excavator`](excavator::Excavator) (`seat_motion`, `seat_frf`, `resonance_report`); any
 //!   linear model's FRF with [`modal::FrfSolver`]; the whole chain in
 //!   `examples/operator_exposure.rs`.
+//! - *Load a machine someone else described*: `urdf::from_file` ([`urdf`]) reads a URDF
+//!   document into a [`KinematicTree`](chain::KinematicTree) (feature `urdf`, on by default).
 //! - *Visualize or cross-check in other tools*: [`urdf`] writes any chain as URDF.
 //!
 //! The derivation is in `docs/model.md`, the validation record in `docs/validation.md`.
@@ -76,7 +78,8 @@
 //!   frequency response functions ([`FrfSolver`](modal::FrfSolver)).
 //! - [`reference`](mod@reference): the paper's published numbers (Tables 1–3, the matrices A, B, D, V).
 //! - [`workspace`]: the caller-owned buffers that make the inner loop allocation-free.
-//! - [`urdf`]: export of any chain as URDF.
+//! - [`urdf`]: URDF import into a [`KinematicTree`](chain::KinematicTree) (feature `urdf`) and
+//!   export of any chain.
 //! - [`excavator`]: the BTH-600 model: [`Excavator`](excavator::Excavator),
 //!   [`ExcavatorParams`](excavator::ExcavatorParams), [`Pose`](excavator::Pose),
 //!   [`Coord`](excavator::Coord).
@@ -121,8 +124,9 @@ pub mod workspace;
 pub use error::{Error, Result};
 pub use workspace::Workspace;
 
-/// The README's code examples, compiled and run as doctests.
-#[cfg(doctest)]
+/// The README's code examples, compiled and run as doctests (one of them loads a URDF, so
+/// they need the default feature `urdf`).
+#[cfg(all(doctest, feature = "urdf"))]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
 

@@ -2,11 +2,12 @@
 //!
 //! The document has one link per frame plus the root link `world`, and one joint per frame,
 //! named as the frame (for the excavator: `z_c`, `phi`, `theta`, `platform`, `alpha`, `beta`,
-//! `gamma`), so the moving joints appear in `q` order and the fixed offsets (the slewed
-//! platform) as `fixed` joints:
+//! `gamma`), written in frame order, so the moving joints appear in `q` order and the fixed
+//! offsets (the slewed platform) as `fixed` joints:
 //!
-//! - joint `i`: `type` `prismatic`, `revolute` or `fixed`; `parent` the link of frame `i − 1`
-//!   (`world` for the first), `child` the link `<frame name>_link`; `<origin xyz rpy>` the
+//! - joint `i`: `type` `prismatic`, `revolute` or `fixed`; `parent` the link of frame
+//!   [`parent(i)`](MultibodyChain::parent) (`world` for `None`: a tree is written as a tree),
+//!   `child` the link `<frame name>_link`; `<origin xyz rpy>` the
 //!   fixed placement `parent_t_joint(i)` (URDF's roll-pitch-yaw: $R = R_z(y)R_y(p)R_x(r)$);
 //!   `<axis xyz>` the joint axis in the joint frame; a `<limit>` wide enough never to bind
 //!   (URDF requires one: ±2π rad, ±10 m, effort and velocity large);
@@ -17,7 +18,10 @@
 //!   that rviz shows something.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting, so parsing them back gives
-//! the same `f64`s.
+//! the same `f64`s. A URDF importer that numbers joints depth first in document order (this
+//! crate's [`from_str`](super::from_str), Pinocchio) gives the chain's own coordinate order
+//! back when the chain's frames are numbered depth first (every serial chain; a tree whose
+//! subtrees are contiguous); other trees come back with their coordinates in depth-first order.
 //!
 //! **Gravity.** URDF does not carry gravity. The crate's world has **z down** with gravity
 //! $+9.80665$ m/s² along $+z$; set the simulator's gravity to the chain's
@@ -27,7 +31,9 @@
 //! `<option gravity="0 0 9.80665"/>`). Then Pinocchio's `crba(model, data, q)` reproduces
 //! [`mass_matrix`](crate::chain::MultibodyChain::mass_matrix) and `nle(model, data, q, v)`
 //! reproduces [`nonlinear_effects`](crate::chain::MultibodyChain::nonlinear_effects) with the same
-//! `q` (the crate's joint order is the URDF's). The springs, supports and cylinders are force
+//! `q` (the crate's joint order is the URDF's). This crate's importer gives an imported tree
+//! URDF's z-up gravity $(0, 0, -9.80665)$; to read the document back as the same machine, set
+//! the chain's gravity again (`urdf::from_str(&doc)?.with_gravity(chain.gravity())`). The springs, supports and cylinders are force
 //! elements, not part of URDF. MuJoCo rejects massless moving bodies: when importing, add
 //! `<mujoco><compiler boundmass="1e-6" boundinertia="1e-9"/></mujoco>` inside `<robot>` (the two
 //! massless frames `z_c_link` and `phi_link` only carry the base's translation and roll).
@@ -53,13 +59,12 @@ pub fn to_urdf<C: MultibodyChain + ?Sized>(chain: &C, robot_name: &str) -> Strin
     s.push_str("<?xml version=\"1.0\"?>\n");
     let _ = writeln!(s, "<robot name=\"{}\">", escape(robot_name));
     s.push_str("  <link name=\"world\"/>\n");
-    let mut parent = "world".to_string();
+    let link = |i: usize| format!("{}_link", chain.frame_name(i));
     for i in 0..chain.n_frames() {
-        let name = chain.frame_name(i);
-        let link = format!("{name}_link");
-        write_link(&mut s, &link, chain.body(i));
-        write_joint(&mut s, chain, i, &parent, &link);
-        parent = link;
+        let child = link(i);
+        let parent = chain.parent(i).map_or_else(|| "world".to_string(), link);
+        write_link(&mut s, &child, chain.body(i));
+        write_joint(&mut s, chain, i, &parent, &child);
     }
     s.push_str("</robot>\n");
     s
