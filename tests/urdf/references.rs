@@ -2,7 +2,8 @@
 //! (Spong), and on every model A symmetric positive definite, A's columns from inverse
 //! dynamics, the energy identity, and forward dynamics inverting inverse dynamics.
 
-use super::support::{load, max_abs, rel_diff, rel_diff_vec, Rng, MODELS};
+use super::support::{load, max_abs, rel_diff, rel_diff_vec, report, Rng, MODELS};
+use crate::expect;
 use excavator_dynamics::prelude::*;
 use excavator_dynamics::{dynamics, Workspace};
 use faer::Mat;
@@ -89,6 +90,7 @@ fn double_pendulum_matches_the_closed_form() {
 /// rounding) and positive definite (Cholesky).
 #[test]
 fn mass_matrices_are_symmetric_positive_definite() {
+    let mut failures = Vec::new();
     for rel in MODELS {
         let t = load(rel);
         let mut rng = Rng::new(3);
@@ -96,13 +98,15 @@ fn mass_matrices_are_symmetric_positive_definite() {
             let q = rng.vec(t.dof(), 2.0);
             let a = t.mass_matrix(&q).unwrap();
             let asym = rel_diff(&a.transpose().to_owned(), &a);
-            assert!(asym <= 1e-12, "{rel}: asymmetry {asym:e}");
-            assert!(
+            expect!(failures, asym <= 1e-12, "{rel}: asymmetry {asym:e}");
+            expect!(
+                failures,
                 a.llt(faer::Side::Lower).is_ok(),
                 "{rel}: A not SPD at {q:?}"
             );
         }
     }
+    report(&failures);
 }
 
 /// Column j of A is $\tau(q, 0, e_j) - \tau(q, 0, 0)$ by RNEA (a different recursion: spatial
@@ -111,6 +115,7 @@ fn mass_matrices_are_symmetric_positive_definite() {
 /// relative to the larger of the two.
 #[test]
 fn mass_matrix_columns_are_inverse_dynamics_differences() {
+    let mut failures = Vec::new();
     for rel in MODELS {
         let t = load(rel);
         let n = t.dof();
@@ -130,7 +135,8 @@ fn mass_matrix_columns_are_inverse_dynamics_differences() {
                 dynamics::rnea(&t, &mut ws, &q, &zero, &e, &mut tau).unwrap();
                 for i in 0..n {
                     let d = (tau[i] - tau0[i] - a[(i, j)]).abs();
-                    assert!(
+                    expect!(
+                        failures,
                         d <= 1e-12 * scale,
                         "{rel}: A[{i},{j}] off by {d:e} (scale {scale})"
                     );
@@ -138,12 +144,14 @@ fn mass_matrix_columns_are_inverse_dynamics_differences() {
             }
         }
     }
+    report(&failures);
 }
 
 /// $\tfrac12\dot q^\mathsf{T} A \dot q$ = the kinetic energy summed body by body from the
 /// body velocities (another recursion). Tolerance 1e-12 relative (sums of positive terms).
 #[test]
 fn kinetic_energy_is_half_qd_a_qd() {
+    let mut failures = Vec::new();
     for rel in MODELS {
         let t = load(rel);
         let n = t.dof();
@@ -160,13 +168,15 @@ fn kinetic_energy_is_half_qd_a_qd() {
                 }
             }
             let e = dynamics::kinetic_energy(&t, &mut ws, &q, &qd).unwrap();
-            assert!(
+            expect!(
+                failures,
                 (0.5 * quad - e).abs() <= 1e-12 * e,
                 "{rel}: ½q̇ᵀAq̇ = {} vs T = {e}",
                 0.5 * quad
             );
         }
     }
+    report(&failures);
 }
 
 /// Forward dynamics inverts inverse dynamics: $\mathrm{RNEA}(q, \dot q, \mathrm{FD}(q, \dot q,
@@ -175,6 +185,7 @@ fn kinetic_energy_is_half_qd_a_qd() {
 /// fingers beside heavy shoulders).
 #[test]
 fn forward_dynamics_inverts_inverse_dynamics() {
+    let mut failures = Vec::new();
     for rel in MODELS {
         let t = load(rel);
         let n = t.dof();
@@ -191,9 +202,14 @@ fn forward_dynamics_inverts_inverse_dynamics() {
             let h = t.nonlinear_effects(&q, &qd).unwrap();
             let scale = tau.iter().chain(&h).fold(0.0_f64, |m, x| m.max(x.abs()));
             let d = rel_diff_vec(&back, &tau) * tau.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-            assert!(d <= 1e-9 * scale, "{rel}: |RNEA(FD(τ)) − τ| = {d:e}");
+            expect!(
+                failures,
+                d <= 1e-9 * scale,
+                "{rel}: |RNEA(FD(τ)) − τ| = {d:e}"
+            );
         }
     }
+    report(&failures);
 }
 
 /// The imported gravity points down a z-up world: the gravity torques are the gradient of the
@@ -201,6 +217,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
 /// ~1e-12 · V''', tolerance 1e-7 of the largest torque plus 1e-9 absolute).
 #[test]
 fn gravity_torques_are_the_gradient_of_the_potential() {
+    let mut failures = Vec::new();
     for rel in MODELS {
         let t = load(rel);
         let n = t.dof();
@@ -217,11 +234,13 @@ fn gravity_torques_are_the_gradient_of_the_potential() {
             qp[k] -= 2.0 * h;
             let vm = dynamics::gravity_potential(&t, &mut ws, &qp).unwrap();
             let fd = (vp - vm) / (2.0 * h);
-            assert!(
+            expect!(
+                failures,
                 (fd - g[k]).abs() <= 1e-7 * big + 1e-9,
                 "{rel}: ∂V/∂q{k} = {fd} vs g = {}",
                 g[k]
             );
         }
     }
+    report(&failures);
 }

@@ -96,3 +96,24 @@ pub fn assert_urdf_err(result: Result<KinematicTree>, needles: &[&str]) {
         assert!(msg.contains(n), "message {msg:?} does not contain {n:?}");
     }
 }
+
+/// Records a failure (a formatted message) in `failures` unless `cond` holds, so that a test
+/// over every model reports every model that fails, not only the first.
+#[macro_export]
+macro_rules! expect {
+    ($failures:expr, $cond:expr, $($arg:tt)+) => {
+        if !$cond {
+            $failures.push(format!($($arg)+));
+        }
+    };
+}
+
+/// Panics with every recorded failure, if any.
+pub fn report(failures: &[String]) {
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
