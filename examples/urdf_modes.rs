@@ -94,7 +94,7 @@ fn run(opts: &Options) -> Result<String> {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{}: {} coordinates, {} frames, {:.4} kg moving; joint springs of {} per coordinate",
+        "{}: {} coordinates, {} frames, {:.4} kg of bodies; a joint spring of {} per coordinate",
         opts.path.display(),
         n,
         sys.chain().n_frames(),

@@ -55,6 +55,7 @@ fn double_pendulum_structure() {
 /// the children of `base_link` and `wrist_3_link` in document order; `<transmission>` blocks
 /// that name joints are not joints; limits as written.
 #[test]
+#[allow(clippy::approx_constant)] // the document's decimals of π, compared as written
 fn ur5_structure() {
     let t = load("ur5/ur5_robot.urdf");
     assert_eq!(t.dof(), 6);

@@ -102,7 +102,8 @@ pub fn assert_urdf_err(result: Result<KinematicTree>, needles: &[&str]) {
 #[macro_export]
 macro_rules! expect {
     ($failures:expr, $cond:expr, $($arg:tt)+) => {
-        if !$cond {
+        let holds: bool = $cond;
+        if !holds {
             $failures.push(format!($($arg)+));
         }
     };
