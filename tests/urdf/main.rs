@@ -4,6 +4,7 @@
 //! of the importer on mutated documents. One test binary (`cargo test --test urdf`).
 
 mod bad_documents;
+mod contract;
 mod fuzz;
 mod models;
 mod references;
