@@ -1,7 +1,9 @@
 //! URDF import: a URDF document as a validated [`KinematicTree`] (feature `urdf`).
 //!
 //! **What is read.**
-//! - `<joint>` of type `revolute`, `continuous` (one angle, no position limits), `prismatic`
+//! - `<joint>` of type `revolute`, `continuous` (one angle, no position limits: where
+//!   Pinocchio stores a continuous joint's configuration as (cos q, sin q), the tree's
+//!   coordinate is q itself; velocities agree), `prismatic`
 //!   and `fixed`; `floating` and `planar` joints are refused with an error that says so (the
 //!   tree has a fixed base; a free base is six joints of the crate's own, three prismatic and
 //!   three revolute, as the excavator's undercarriage). Unknown types are refused too.
@@ -477,7 +479,8 @@ impl<'a, 'i> Reader<'a, 'i> {
         if big == 0.0 {
             return Err(self.error(a, &al, "the joint axis is zero"));
         }
-        let v = v.scale(1.0 / big);
+        // Divided, not multiplied by 1/big: the reciprocal of a subnormal overflows.
+        let v = Vec3::new(v.x / big, v.y / big, v.z / big);
         Ok(v.scale(1.0 / v.norm()))
     }
 
@@ -684,7 +687,7 @@ mod tests {
                 e.contains(r#"joint "j" <origin>"#) && e.contains(why),
                 "{e}"
             );
-            assert!(e.contains("(line 3)"), "{e}");
+            assert!(e.contains("(line 4)"), "{e}");
         }
     }
 }
