@@ -106,13 +106,11 @@ fn run(opts: &Options) -> Result<String> {
         "static equilibrium in {} Newton iterations (|dV/dq| = {:.2e}):",
         eq.iterations, eq.residual
     );
-    for k in 0..n {
+    for (k, (q, r)) in eq.q.iter().zip(&rests).enumerate() {
         let _ = writeln!(
             s,
-            "  {:>28} = {:+.6}  (spring rest {:+.6})",
-            sys.coordinate_name(k),
-            eq.q[k],
-            rests[k]
+            "  {:>28} = {q:+.6}  (spring rest {r:+.6})",
+            sys.coordinate_name(k)
         );
     }
     let _ = writeln!(
