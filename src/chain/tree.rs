@@ -292,7 +292,7 @@ impl KinematicTreeBuilder {
     /// to rounding is replaced by the nearest rotation), a joint axis is not a unit vector
     /// (tolerance 1e-9; a joint axis within it is normalized), a body is unphysical
     /// ([`RigidBody::validate`]), or a limit is NaN or has `lower > upper`;
-    /// [`Error::UnknownName`] if two frames share a name; [`Error::DimensionMismatch`] for a
+    /// [`Error::DuplicateName`] if two frames share a name; [`Error::DimensionMismatch`] for a
     /// tree with no frames.
     pub fn build(self) -> Result<KinematicTree> {
         if self.frames.is_empty() {
@@ -352,8 +352,8 @@ impl KinematicTreeBuilder {
         }
         let mut names = std::collections::HashSet::with_capacity(frames.len());
         if let Some(f) = frames.iter().find(|f| !names.insert(f.name.as_str())) {
-            return Err(Error::UnknownName {
-                what: "frame name (duplicate)",
+            return Err(Error::DuplicateName {
+                what: "frame name",
                 name: f.name.clone(),
             });
         }
