@@ -296,6 +296,8 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
                 }
             }
         }
+        check_finite_slice("equilibrium q*", &q, n)?;
+        check_finite_slice("equilibrium residual", &[pt.gnorm], 1)?;
         self.check_stable(&mut ws, &q)?;
         Ok(Equilibrium {
             displacement: q.iter().zip(q0).map(|(q, q0)| q - q0).collect(),
@@ -373,6 +375,9 @@ fn dominant(vecs: &Mat<f64>, k: usize) -> usize {
 
 /// Eigenvalues (ascending) and eigenvectors of a symmetric matrix.
 fn eigen(b: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>)> {
+    for j in 0..b.ncols() {
+        check_finite_slice("rigidity matrix B", b.col_as_slice(j), b.nrows())?;
+    }
     let e = b
         .self_adjoint_eigen(Side::Lower)
         .map_err(|_| Error::EigenFailed {
