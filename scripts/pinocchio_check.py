@@ -12,13 +12,16 @@ seeded random states as JSON) and compares with Pinocchio on the same URDF at th
 as the relative error ‖Δ‖∞ / ‖ref‖∞ (max over the entries of each state, then over the states).
 Both sides: fixed base (the root link fixed to the world; `buildModelFromUrdf(path)` without a
 root joint), gravity (0, 0, -9.80665), `<mimic>` joints independent (Pinocchio's default
-`mimic=False`). The coordinate order of the crate (depth first in document order) must equal
-Pinocchio's `model.names[1:]`.
+`mimic=False`). The coordinate order of the crate is depth first in document order; Pinocchio's
+(`model.names[1:]`) is depth first with the children of each link taken in the order of their
+joint names. The script reports for each robot whether the two are equal and compares the
+quantities coordinate by coordinate through the joint names (the two sides must have the same
+set of coordinates).
 
 Usage: pinocchio_check.py [--exe PATH] [--samples N] [--seed S] [--robots a,b,...]
 
-Exits 1 if any robot fails (a tolerance exceeded, a different coordinate order, the example
-failing), 0 otherwise. docs/validation.md records the check; .ci/pinocchio.sh runs it.
+Exits 1 if any robot fails (a tolerance exceeded, other coordinates than Pinocchio's, the
+example failing), 0 otherwise. docs/validation.md records the check; .ci/pinocchio.sh runs it.
 """
 
 from __future__ import annotations
@@ -68,15 +71,18 @@ def rel_err(ours: np.ndarray, ref: np.ndarray) -> float:
     return float(diff / scale) if scale > 0 else float(diff)
 
 
-def pinocchio_q(model: pin.Model, q: np.ndarray) -> np.ndarray:
-    """Our one-angle-per-joint q as Pinocchio's configuration (a continuous joint is cos, sin)."""
+def pinocchio_q(model: pin.Model, v_index: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Our q (one angle or length per coordinate, in our order) as Pinocchio's configuration
+    (a continuous joint is the pair cos, sin); `v_index[k]` is coordinate k's Pinocchio index."""
+    qv = np.zeros(model.nv)
+    qv[v_index] = q
     qp = np.zeros(model.nq)
     for j in model.joints[1:]:
         iq, iv = j.idx_q, j.idx_v
         if j.nq == 1 and j.nv == 1:
-            qp[iq] = q[iv]
+            qp[iq] = qv[iv]
         elif j.nq == 2 and j.nv == 1:
-            qp[iq], qp[iq + 1] = np.cos(q[iv]), np.sin(q[iv])
+            qp[iq], qp[iq + 1] = np.cos(qv[iv]), np.sin(qv[iv])
         else:
             raise ValueError(f"joint {j.shortname()} (nq {j.nq}, nv {j.nv}) not comparable")
     return qp
@@ -90,7 +96,11 @@ def check_robot(name: str, urdf: Path, exe: Path, samples: int, seed: int) -> di
     if run.returncode != 0:
         row["note"] = f"example failed ({run.returncode}): {run.stderr.strip()[:200]}"
         return row
-    ours = json.loads(run.stdout)
+    try:
+        ours = json.loads(run.stdout)
+    except json.JSONDecodeError as e:
+        row["note"] = f"the example printed no valid JSON: {e}"
+        return row
     model = pin.buildModelFromUrdf(str(urdf))
     model.gravity.linear = GRAVITY
     data = model.createData()
@@ -103,20 +113,26 @@ def check_robot(name: str, urdf: Path, exe: Path, samples: int, seed: int) -> di
     if not np.allclose(ours["gravity"], GRAVITY, rtol=0, atol=0):
         row["note"] = f"gravity {ours['gravity']} is not {GRAVITY.tolist()}"
         return row
-    if ours["names"] != names:
+    if sorted(ours["names"]) != sorted(names):
         row["order"] = "DIFFERS"
-        first = next(k for k, (a, b) in enumerate(zip(ours["names"], names)) if a != b)
-        row["note"] = f"coordinate {first}: ours {ours['names'][first]}, Pinocchio {names[first]}"
+        extra = sorted(set(ours["names"]) ^ set(names))
+        row["note"] = f"different coordinates: {extra[:4]}"
         return row
-    row["order"] = "same"
+    # Pinocchio numbers depth first too, but takes the children of a link in the order of their
+    # joint names (urdfdom keeps the joints in a std::map), ours in document order: where the two
+    # differ, compare coordinate by coordinate through the names.
+    row["order"] = "same" if ours["names"] == names else "by name"
+    v_index = np.array([model.joints[model.getJointId(n)].idx_v for n in ours["names"]])
     ea = en = eq = 0.0
     for s in ours["samples"]:
         q, qd, tau = (np.array(s[k]) for k in ("q", "qd", "tau"))
-        qp = pinocchio_q(model, q)
+        qp = pinocchio_q(model, v_index, q)
+        vp, tp = np.zeros(model.nv), np.zeros(model.nv)
+        vp[v_index], tp[v_index] = qd, tau
         a_ref = pin.crba(model, data, qp)
-        a_ref = np.triu(a_ref) + np.triu(a_ref, 1).T
-        nle_ref = pin.nonLinearEffects(model, data, qp, qd)
-        qdd_ref = pin.aba(model, data, qp, qd, tau)
+        a_ref = (np.triu(a_ref) + np.triu(a_ref, 1).T)[np.ix_(v_index, v_index)]
+        nle_ref = pin.nonLinearEffects(model, data, qp, vp)[v_index]
+        qdd_ref = pin.aba(model, data, qp, vp, tp)[v_index]
         ea = max(ea, rel_err(np.array(s["A"]), a_ref))
         en = max(en, rel_err(np.array(s["nle"]), nle_ref))
         eq = max(eq, rel_err(np.array(s["qdd"]), qdd_ref))
@@ -155,9 +171,13 @@ def main() -> int:
     for r in rows:
         print(f"{r['robot']:28s} {r['dof']:>4} {r['order']:>7s} {r['mimic']:>5d} {r['A']:9.2e} "
               f"{r['nle']:9.2e} {r['qdd']:9.2e}  {'ok' if r['ok'] else 'FAIL ' + r['note']}")
-    same = all(r["order"] == "same" for r in rows)
-    print("coordinate order: depth first in document order "
-          + ("= Pinocchio's model.names[1:] for every robot" if same else "DIFFERS for some robot"))
+    same = [r["robot"] for r in rows if r["order"] == "same"]
+    by_name = [r["robot"] for r in rows if r["order"] == "by name"]
+    print(f"coordinate order (ours: depth first in document order): equal to Pinocchio's "
+          f"model.names[1:] for {', '.join(same) or 'none'}")
+    if by_name:
+        print(f"  different for {', '.join(by_name)}: Pinocchio takes a link's children in the order"
+              f" of their joint names (urdfdom's std::map); compared through the names")
     print("mimic joints: independent coordinates on both sides (Pinocchio mimic=False)")
     failed = [r["robot"] for r in rows if not r["ok"]]
     print(f"{len(rows) - len(failed)} passed, {len(failed)} failed")
