@@ -90,7 +90,7 @@ def pinocchio_q(model: pin.Model, v_index: np.ndarray, q: np.ndarray) -> np.ndar
 
 def check_robot(name: str, urdf: Path, exe: Path, samples: int, seed: int) -> dict:
     row = {"robot": name, "dof": "-", "order": "-", "A": float("nan"), "nle": float("nan"),
-           "qdd": float("nan"), "mimic": 0, "ok": False, "note": ""}
+           "qdd": float("nan"), "cond": float("nan"), "mimic": 0, "ok": False, "note": ""}
     run = subprocess.run([str(exe), str(urdf), "--samples", str(samples), "--seed", str(seed)],
                          capture_output=True, text=True)
     if run.returncode != 0:
@@ -123,7 +123,7 @@ def check_robot(name: str, urdf: Path, exe: Path, samples: int, seed: int) -> di
     # differ, compare coordinate by coordinate through the names.
     row["order"] = "same" if ours["names"] == names else "by name"
     v_index = np.array([model.joints[model.getJointId(n)].idx_v for n in ours["names"]])
-    ea = en = eq = 0.0
+    ea = en = eq = cond = 0.0
     for s in ours["samples"]:
         q, qd, tau = (np.array(s[k]) for k in ("q", "qd", "tau"))
         qp = pinocchio_q(model, v_index, q)
@@ -133,10 +133,11 @@ def check_robot(name: str, urdf: Path, exe: Path, samples: int, seed: int) -> di
         a_ref = (np.triu(a_ref) + np.triu(a_ref, 1).T)[np.ix_(v_index, v_index)]
         nle_ref = pin.nonLinearEffects(model, data, qp, vp)[v_index]
         qdd_ref = pin.aba(model, data, qp, vp, tp)[v_index]
+        cond = max(cond, float(np.linalg.cond(a_ref)))
         ea = max(ea, rel_err(np.array(s["A"]), a_ref))
         en = max(en, rel_err(np.array(s["nle"]), nle_ref))
         eq = max(eq, rel_err(np.array(s["qdd"]), qdd_ref))
-    row.update(A=ea, nle=en, qdd=eq)
+    row.update(A=ea, nle=en, qdd=eq, cond=cond)
     row["ok"] = ea <= TOL_A and en <= TOL_NLE and eq <= TOL_QDD
     if not row["ok"]:
         row["note"] = "tolerance exceeded"
@@ -165,12 +166,12 @@ def main() -> int:
           f"robot (seed {args.seed}); fixed base, gravity {GRAVITY.tolist()}")
     print(f"tolerances (max relative, ‖Δ‖∞/‖ref‖∞): A {TOL_A:g}, nle {TOL_NLE:g}, qdd {TOL_QDD:g}")
     rows = [check_robot(r, base / ROBOTS[r], args.exe, args.samples, args.seed) for r in chosen]
-    head = f"{'robot':28s} {'dof':>4s} {'order':>7s} {'mimic':>5s} {'A':>9s} {'nle':>9s} {'qdd':>9s}  result"
+    head = f"{'robot':28s} {'dof':>4s} {'order':>7s} {'mimic':>5s} {'A':>9s} {'nle':>9s} {'qdd':>9s} {'cond(A)':>8s}  result"
     print(head)
     print("-" * len(head))
     for r in rows:
         print(f"{r['robot']:28s} {r['dof']:>4} {r['order']:>7s} {r['mimic']:>5d} {r['A']:9.2e} "
-              f"{r['nle']:9.2e} {r['qdd']:9.2e}  {'ok' if r['ok'] else 'FAIL ' + r['note']}")
+              f"{r['nle']:9.2e} {r['qdd']:9.2e} {r['cond']:8.1e}  {'ok' if r['ok'] else 'FAIL ' + r['note']}")
     same = [r["robot"] for r in rows if r["order"] == "same"]
     by_name = [r["robot"] for r in rows if r["order"] == "by name"]
     print(f"coordinate order (ours: depth first in document order): equal to Pinocchio's "
