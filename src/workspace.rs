@@ -18,7 +18,7 @@ use faer::MatRef;
 /// Every dynamics function does its own kinematics: `mass_matrix`, `nonlinear_effects`, `rnea`
 /// and `kinetic_energy` work in the segments' own frames and leave no world placements;
 /// [`forward_dynamics`](crate::dynamics::forward_dynamics) runs the forward kinematics and
-/// leaves all three (plus the $L D L^\mathsf{T}$ factor of the inertia matrix) for reuse.
+/// leaves all three (plus the $L^\mathsf{T} D L$ factor of the inertia matrix) for reuse.
 ///
 /// A workspace belongs to the chain it was built for: the algorithms reject one whose sizes
 /// (frames, coordinates) differ, but cannot tell apart two chains of identical sizes.
@@ -64,7 +64,7 @@ pub struct Workspace {
     pub(crate) mass: Vec<f64>,
     /// Nonlinear effects `c(q, q̇) + g(q)`, length `dof`.
     pub(crate) bias: Vec<f64>,
-    /// $L D L^\mathsf{T}$ factor storage, column-major `dof × dof`: $L$ in the strict lower
+    /// $L^\mathsf{T} D L$ factor storage, column-major `dof × dof`: $L$ in the strict lower
     /// triangle, $D$ on the diagonal.
     pub(crate) factor: Vec<f64>,
     /// Scratch vector of length `dof` (for the layers above the dynamics).
