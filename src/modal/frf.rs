@@ -406,14 +406,15 @@ pub fn linear_frequency_grid(lo_hz: f64, hi_hz: f64, n: usize) -> Result<Vec<f64
 pub fn log_frequency_grid(lo_hz: f64, hi_hz: f64, n: usize) -> Result<Vec<f64>> {
     crate::error::check_positive("lo_hz", lo_hz)?;
     check_range(lo_hz, hi_hz, n)?;
-    let r = (hi_hz / lo_hz).ln() / (n - 1) as f64;
+    // In logarithms: the ratio hi/lo itself can overflow (5e-324 to 1e300), its logarithm
+    // cannot, and every interior point exp(ln lo + r i) lies between the two ends.
+    let ln_lo = lo_hz.ln();
+    let r = (hi_hz.ln() - ln_lo) / (n - 1) as f64;
     Ok((0..n)
-        .map(|i| {
-            if i + 1 == n {
-                hi_hz
-            } else {
-                lo_hz * (r * i as f64).exp()
-            }
+        .map(|i| match i {
+            0 => lo_hz,
+            _ if i + 1 == n => hi_hz,
+            _ => (ln_lo + r * i as f64).exp(),
         })
         .collect())
 }
