@@ -37,7 +37,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// $\dot q = 0$ the velocity-quadratic Coriolis forces have no linear part.)
     ///
     /// # Errors
-    /// Bad `q`; element errors; errors of the inertia matrix; [`Error::NonFinite`] naming the
+    /// Bad `q`; element errors; errors of the inertia matrix; [`Error::NonFinite`](crate::Error::NonFinite) naming the
     /// matrix if one overflows.
     pub fn linearize(&self, q: &[f64], choice: StiffnessChoice) -> Result<LinearModel> {
         let n = self.dof();
