@@ -1,61 +1,76 @@
 //! Rigid bodies: mass, mass centre and central inertia tensor.
 
 use crate::error::{Error, Result};
-use crate::spatial::{Mat3, Transform, Vec3};
+use crate::spatial::{Mat3, Scalar, Transform, Vec3};
 
 /// A rigid body as carried by a joint frame.
 ///
 /// `com` is the mass centre in the carrying frame; `inertia` the inertia tensor about the mass
 /// centre, in the carrying frame's axes, in kg·m². A body with zero mass and zero inertia is a
 /// massless frame.
+///
+/// Generic over the scalar (`f64` by default): a body in [`Dual`](crate::spatial::Dual)
+/// numbers carries the derivatives of its mass, mass centre and inertia with respect to a
+/// parameter through the same formulas.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidBody {
+pub struct RigidBody<T = f64> {
     /// Mass in kg, `≥ 0`.
-    pub mass: f64,
+    pub mass: T,
     /// Mass centre in the carrying frame, m.
-    pub com: Vec3,
+    pub com: Vec3<T>,
     /// Inertia tensor about the mass centre, carrying frame's axes, kg·m².
-    pub inertia: Mat3,
+    pub inertia: Mat3<T>,
 }
 
-impl Default for RigidBody {
+impl<T: Scalar> Default for RigidBody<T> {
     fn default() -> Self {
         Self::massless()
     }
 }
 
-impl RigidBody {
+impl<T: Scalar> RigidBody<T> {
     /// A body with the given mass, mass centre and central inertia tensor (not validated; see
     /// [`RigidBody::validate`]).
-    pub fn new(mass: f64, com: Vec3, inertia: Mat3) -> Self {
+    pub fn new(mass: T, com: Vec3<T>, inertia: Mat3<T>) -> Self {
         RigidBody { mass, com, inertia }
     }
 
     /// A body whose principal axes are the frame's axes: central inertia `diag(ixx, iyy, izz)`.
-    pub fn with_principal_inertia(mass: f64, com: Vec3, ixx: f64, iyy: f64, izz: f64) -> Self {
+    pub fn with_principal_inertia(mass: T, com: Vec3<T>, ixx: T, iyy: T, izz: T) -> Self {
         RigidBody::new(mass, com, Mat3::diagonal(ixx, iyy, izz))
     }
 
     /// A point mass at `com`.
-    pub fn point_mass(mass: f64, com: Vec3) -> Self {
+    pub fn point_mass(mass: T, com: Vec3<T>) -> Self {
         RigidBody::new(mass, com, Mat3::zeros())
     }
 
     /// A massless frame.
     pub fn massless() -> Self {
-        RigidBody::new(0.0, Vec3::zeros(), Mat3::zeros())
+        RigidBody::new(T::zero(), Vec3::zeros(), Mat3::zeros())
     }
 
-    /// True for zero mass and zero inertia (a frame that only carries the chain on).
+    /// True for zero mass and zero inertia (a frame that only carries the chain on); a dual
+    /// body is massless only if the tangents vanish too ([`Scalar::is_exact_zero`]).
     #[inline]
     pub fn is_massless(&self) -> bool {
-        self.mass == 0.0 && self.inertia == Mat3::zeros()
+        self.mass.is_exact_zero() && self.inertia.m.iter().flatten().all(|x| x.is_exact_zero())
+    }
+
+    /// The same body in another scalar, each number mapped by `f` (for example
+    /// [`Scalar::value`] to drop the tangents, or [`Dual::constant`](crate::spatial::Dual::constant)).
+    pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> RigidBody<U> {
+        RigidBody::new(
+            f(self.mass),
+            Vec3::new(f(self.com.x), f(self.com.y), f(self.com.z)),
+            Mat3::from_rows(self.inertia.m.map(|r| r.map(&f))),
+        )
     }
 
     /// A uniform solid cuboid of side lengths `(a, b, c)` along the frame's x, y, z, centred at
     /// `com`: $I_{xx} = m(b^2+c^2)/12$ and cyclically.
-    pub fn cuboid(mass: f64, com: Vec3, a: f64, b: f64, c: f64) -> Self {
-        let k = mass / 12.0;
+    pub fn cuboid(mass: T, com: Vec3<T>, a: T, b: T, c: T) -> Self {
+        let k = mass / T::from_f64(12.0);
         RigidBody::with_principal_inertia(
             mass,
             com,
@@ -67,7 +82,7 @@ impl RigidBody {
 
     /// The same body described in another frame: `self` is given in frame *b*, the result in
     /// frame *a*, with `a_t_b` the placement of *b* in *a* ($I_a = R I_b R^\mathsf{T}$).
-    pub fn transformed(&self, a_t_b: &Transform) -> Self {
+    pub fn transformed(&self, a_t_b: &Transform<T>) -> Self {
         let r = a_t_b.rotation;
         RigidBody::new(
             self.mass,
@@ -79,13 +94,13 @@ impl RigidBody {
     /// The composite of two bodies given in the same frame (parallel-axis theorem):
     /// $m = m_1 + m_2$, $c = (m_1 c_1 + m_2 c_2)/m$,
     /// $I = \sum_i I_i + m_i(\lVert d_i\rVert^2 E - d_i d_i^\mathsf{T})$, $d_i = c_i - c$.
-    pub fn combined(&self, other: &RigidBody) -> Self {
+    pub fn combined(&self, other: &RigidBody<T>) -> Self {
         let m = self.mass + other.mass;
-        if m == 0.0 {
-            return RigidBody::new(0.0, Vec3::zeros(), self.inertia + other.inertia);
+        if m.is_exact_zero() {
+            return RigidBody::new(T::zero(), Vec3::zeros(), self.inertia + other.inertia);
         }
-        let c = (self.com.scale(self.mass) + other.com.scale(other.mass)).scale(1.0 / m);
-        let shift = |b: &RigidBody| {
+        let c = (self.com.scale(self.mass) + other.com.scale(other.mass)).scale(T::one() / m);
+        let shift = |b: &RigidBody<T>| {
             let d = b.com - c;
             (Mat3::identity().scale(d.norm_squared()) - Mat3::outer(d, d)).scale(b.mass)
         };
@@ -98,7 +113,7 @@ impl RigidBody {
 
     /// Inertia tensor about the carrying frame's origin (not the mass centre), frame axes:
     /// $I_O = I_c + m(\lVert c\rVert^2 E - c c^\mathsf{T})$.
-    pub fn inertia_about_origin(&self) -> Mat3 {
+    pub fn inertia_about_origin(&self) -> Mat3<T> {
         let c = self.com;
         self.inertia
             + (Mat3::identity().scale(c.norm_squared()) - Mat3::outer(c, c)).scale(self.mass)
@@ -108,8 +123,16 @@ impl RigidBody {
     ///
     /// Requires: every number finite; `mass ≥ 0`; the inertia tensor symmetric (to
     /// `1e-9·(1 + max|I_ij|)`), positive semi-definite, and its principal moments satisfying the
-    /// triangle inequality $I_1 + I_2 \ge I_3$ (to the same relative tolerance).
+    /// triangle inequality $I_1 + I_2 \ge I_3$ (to the same relative tolerance). A dual body is
+    /// validated on its values ([`Scalar::value`]).
     pub fn validate(&self, name: impl core::fmt::Display) -> Result<()> {
+        self.map(T::value).validate_values(name)
+    }
+}
+
+impl RigidBody {
+    /// [`RigidBody::validate`] of the `f64` body.
+    fn validate_values(&self, name: impl core::fmt::Display) -> Result<()> {
         if !self.mass.is_finite() {
             return Err(Error::invalid(
                 format!("{name}.mass"),
@@ -247,7 +270,7 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("b.com[1]"));
-        assert!(RigidBody::massless().validate("b").is_ok());
+        assert!(RigidBody::<f64>::massless().validate("b").is_ok());
     }
 
     #[test]

@@ -3,11 +3,11 @@
 //! [module documentation](super)).
 
 use super::difference::MatrixDerivative;
-use super::dual::Dual;
 use super::geometry::{seeded, to_mat};
 use super::model::{Configuration, ExcavatorModel, ParametricModel};
 use crate::error::Result;
 use crate::linalg::{cholesky_factor_in_place, cholesky_solve_in_place};
+use crate::spatial::Dual;
 use crate::system::StiffnessChoice;
 
 /// The exact derivatives of $M = A(q)$ and $K = B(q)$ of `model` at `p` for every selected

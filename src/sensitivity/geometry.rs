@@ -2,7 +2,6 @@
 //! energies, from which $A(q)$ and $B(q)$ follow by differentiation (see the
 //! [module documentation](super)).
 
-use super::dual::Dual;
 use crate::chain::Joint;
 use crate::elements::{chamber_volumes_at, cylinder_areas, oil_spring_stiffness};
 use crate::error::{check_finite_slice, Result};
@@ -11,6 +10,7 @@ use crate::excavator::{
     tipping_error, CylinderId, Excavator, ExcavatorParams,
 };
 use crate::kinematics::chain_placements;
+use crate::spatial::Dual;
 use crate::spatial::{Mat3, Transform, Vec3};
 use crate::system::StiffnessChoice;
 use faer::Mat;

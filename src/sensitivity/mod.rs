@@ -96,15 +96,14 @@
 //! ```
 
 mod difference;
-mod dual;
 mod eigen;
 mod exact;
 mod geometry;
 mod model;
 mod table;
 
+pub use crate::spatial::Dual;
 pub use difference::{matrix_derivatives, DifferenceOptions, MatrixDerivative};
-pub use dual::Dual;
 pub use eigen::{eigen_sensitivities, EigenSensitivity};
 pub use geometry::ExcavatorGeometry;
 pub use model::{Configuration, ExcavatorModel, ParametricModel};

@@ -9,11 +9,11 @@
 //! $I_{ii}' = \mu + C\delta - S I_{ij}$, $I_{jj}' = \mu - C\delta + S I_{ij}$,
 //! $I_{ij}' = S\delta + C I_{ij}$.
 
-use super::{rot_axis_sin_cos, Mat3, SpatialInertia, Vec3};
+use super::{rot_axis_sin_cos, Mat3, Scalar, SpatialInertia, Vec3};
 
 /// A joint axis: one of the frame's coordinate axes, or any other unit vector.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Axis {
+pub(crate) enum Axis<T = f64> {
     /// The x axis.
     X,
     /// The y axis.
@@ -21,7 +21,7 @@ pub(crate) enum Axis {
     /// The z axis.
     Z,
     /// Any other unit vector.
-    Other(Vec3),
+    Other(Vec3<T>),
 }
 
 /// Index of the entry `(a, b)` of a symmetric tensor stored as `[xx, yy, zz, xy, xz, yz]`.
@@ -39,11 +39,12 @@ const fn sym(a: usize, b: usize) -> usize {
 
 /// `R I Rᵀ` of a symmetric tensor for the rotation about coordinate axis `n`.
 #[inline(always)]
-fn turn_tensor(t: [f64; 6], n: usize, [i, j]: [usize; 2], s: f64, c: f64) -> [f64; 6] {
+fn turn_tensor<T: Scalar>(t: [T; 6], n: usize, [i, j]: [usize; 2], s: T, c: T) -> [T; 6] {
     let (ii, jj, ij) = (t[sym(i, i)], t[sym(j, j)], t[sym(i, j)]);
     let (ni, nj) = (t[sym(n, i)], t[sym(n, j)]);
-    let (c2, s2) = (c * c - s * s, 2.0 * c * s);
-    let (mean, half) = (0.5 * (ii + jj), 0.5 * (ii - jj));
+    let (two, half) = (T::from_f64(2.0), T::from_f64(0.5));
+    let (c2, s2) = (c * c - s * s, two * c * s);
+    let (mean, half) = (half * (ii + jj), half * (ii - jj));
     let (a, b) = (c2 * half - s2 * ij, s2 * half + c2 * ij);
     let mut out = t;
     out[sym(i, i)] = mean + a;
@@ -54,15 +55,16 @@ fn turn_tensor(t: [f64; 6], n: usize, [i, j]: [usize; 2], s: f64, c: f64) -> [f6
     out
 }
 
-impl Axis {
+impl<T: Scalar> Axis<T> {
     /// Classifies a unit vector (exact comparison: an axis given as `unit_y()` takes the short
     /// form, a computed one that differs in the last bit the general form, equally exact).
-    pub(crate) fn classify(a: Vec3) -> Self {
-        if a == Vec3::unit_x() {
+    pub(crate) fn classify(a: Vec3<T>) -> Self {
+        let is = |u: Vec3<T>| a.x.exact_eq(u.x) && a.y.exact_eq(u.y) && a.z.exact_eq(u.z);
+        if is(Vec3::unit_x()) {
             Axis::X
-        } else if a == Vec3::unit_y() {
+        } else if is(Vec3::unit_y()) {
             Axis::Y
-        } else if a == Vec3::unit_z() {
+        } else if is(Vec3::unit_z()) {
             Axis::Z
         } else {
             Axis::Other(a)
@@ -71,7 +73,7 @@ impl Axis {
 
     /// The axis as a vector.
     #[inline(always)]
-    pub(crate) fn vector(self) -> Vec3 {
+    pub(crate) fn vector(self) -> Vec3<T> {
         match self {
             Axis::X => Vec3::unit_x(),
             Axis::Y => Vec3::unit_y(),
@@ -82,7 +84,7 @@ impl Axis {
 
     /// `v + x a`.
     #[inline(always)]
-    pub(crate) fn add_scaled(self, v: Vec3, x: f64) -> Vec3 {
+    pub(crate) fn add_scaled(self, v: Vec3<T>, x: T) -> Vec3<T> {
         match self {
             Axis::X => Vec3::new(v.x + x, v.y, v.z),
             Axis::Y => Vec3::new(v.x, v.y + x, v.z),
@@ -93,18 +95,18 @@ impl Axis {
 
     /// `v × (x a)`.
     #[inline(always)]
-    pub(crate) fn cross_scaled(self, v: Vec3, x: f64) -> Vec3 {
+    pub(crate) fn cross_scaled(self, v: Vec3<T>, x: T) -> Vec3<T> {
         match self {
-            Axis::X => Vec3::new(0.0, v.z * x, -(v.y * x)),
-            Axis::Y => Vec3::new(-(v.z * x), 0.0, v.x * x),
-            Axis::Z => Vec3::new(v.y * x, -(v.x * x), 0.0),
+            Axis::X => Vec3::new(T::zero(), v.z * x, -(v.y * x)),
+            Axis::Y => Vec3::new(-(v.z * x), T::zero(), v.x * x),
+            Axis::Z => Vec3::new(v.y * x, -(v.x * x), T::zero()),
             Axis::Other(a) => v.cross(a.scale(x)),
         }
     }
 
     /// `R v`, `R` the rotation about the axis by the angle with sine `s` and cosine `c`.
     #[inline(always)]
-    pub(crate) fn rotate(self, v: Vec3, s: f64, c: f64) -> Vec3 {
+    pub(crate) fn rotate(self, v: Vec3<T>, s: T, c: T) -> Vec3<T> {
         match self {
             Axis::X => Vec3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z),
             Axis::Y => Vec3::new(s * v.z + c * v.x, v.y, c * v.z - s * v.x),
@@ -115,14 +117,14 @@ impl Axis {
 
     /// `Rᵀ v` (the rotation by the opposite angle).
     #[inline(always)]
-    pub(crate) fn unrotate(self, v: Vec3, s: f64, c: f64) -> Vec3 {
+    pub(crate) fn unrotate(self, v: Vec3<T>, s: T, c: T) -> Vec3<T> {
         self.rotate(v, -s, c)
     }
 
     /// The spatial inertia `si` (about the frame origin, which lies on the axis) seen from the
     /// frame rotated by `R`: first moment `R h`, rotational inertia `R I Rᵀ`.
     #[inline(always)]
-    pub(crate) fn rotate_inertia(self, si: &SpatialInertia, s: f64, c: f64) -> SpatialInertia {
+    pub(crate) fn rotate_inertia(self, si: &SpatialInertia<T>, s: T, c: T) -> SpatialInertia<T> {
         let t = si.inertia_origin;
         let inertia_origin = match self {
             Axis::X => turn_tensor(t, 0, [1, 2], s, c),
@@ -141,29 +143,30 @@ impl Axis {
 /// A fixed rotation (a segment's offset): about a coordinate axis, kept as that axis and the
 /// angle's sine and cosine (two components mix), or any other rotation matrix.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum FixedRotation {
+pub(crate) enum FixedRotation<T = f64> {
     /// About the coordinate axis (`X`, `Y` or `Z`) by the angle with this sine and cosine.
-    About(Axis, f64, f64),
+    About(Axis<T>, T, T),
     /// Any other rotation.
-    Matrix(Mat3),
+    Matrix(Mat3<T>),
 }
 
-impl FixedRotation {
+impl<T: Scalar> FixedRotation<T> {
     /// `None` for the identity; the short form when `r` is exactly a rotation about a coordinate
     /// axis (the unit row and column, and the 2 × 2 block `[[c, −s], [s, c]]`), as `rot_x`,
     /// `rot_y`, `rot_z` build it.
-    pub(crate) fn classify(r: &Mat3) -> Option<Self> {
-        if *r == Mat3::identity() {
+    pub(crate) fn classify(r: &Mat3<T>) -> Option<Self> {
+        let m = &r.m;
+        let id = Mat3::<T>::identity();
+        if (0..9).all(|k| m[k / 3][k % 3].exact_eq(id.m[k / 3][k % 3])) {
             return None;
         }
-        let m = &r.m;
         let about = |n: usize, [i, j]: [usize; 2]| {
             let unit = (0..3).all(|k| {
-                let e = if k == n { 1.0 } else { 0.0 };
-                m[n][k] == e && m[k][n] == e
+                let e = if k == n { T::one() } else { T::zero() };
+                m[n][k].exact_eq(e) && m[k][n].exact_eq(e)
             });
             let (c, s) = (m[i][i], m[j][i]);
-            (unit && m[j][j] == c && m[i][j] == -s).then_some((s, c))
+            (unit && m[j][j].exact_eq(c) && m[i][j].exact_eq(-s)).then_some((s, c))
         };
         Some(if let Some((s, c)) = about(0, [1, 2]) {
             FixedRotation::About(Axis::X, s, c)
@@ -178,7 +181,7 @@ impl FixedRotation {
 
     /// `R v`.
     #[inline(always)]
-    pub(crate) fn rotate(&self, v: Vec3) -> Vec3 {
+    pub(crate) fn rotate(&self, v: Vec3<T>) -> Vec3<T> {
         match *self {
             FixedRotation::About(a, s, c) => a.rotate(v, s, c),
             FixedRotation::Matrix(ref r) => r.mul_vec(v),
@@ -187,7 +190,7 @@ impl FixedRotation {
 
     /// `Rᵀ v`.
     #[inline(always)]
-    pub(crate) fn unrotate(&self, v: Vec3) -> Vec3 {
+    pub(crate) fn unrotate(&self, v: Vec3<T>) -> Vec3<T> {
         match *self {
             FixedRotation::About(a, s, c) => a.unrotate(v, s, c),
             FixedRotation::Matrix(ref r) => r.tr_mul_vec(v),
@@ -196,7 +199,7 @@ impl FixedRotation {
 
     /// The spatial inertia `si` in the rotated axes (about the same point).
     #[inline(always)]
-    pub(crate) fn rotate_inertia(&self, si: &SpatialInertia) -> SpatialInertia {
+    pub(crate) fn rotate_inertia(&self, si: &SpatialInertia<T>) -> SpatialInertia<T> {
         match *self {
             FixedRotation::About(a, s, c) => a.rotate_inertia(si, s, c),
             FixedRotation::Matrix(ref r) => si.rotated(r),
@@ -204,11 +207,11 @@ impl FixedRotation {
     }
 }
 
-impl SpatialInertia {
+impl<T: Scalar> SpatialInertia<T> {
     /// The same inertia in axes rotated by `r` (first moment `R h`, rotational inertia
     /// `R I Rᵀ`, about the same point).
     #[inline]
-    pub(crate) fn rotated(&self, r: &Mat3) -> SpatialInertia {
+    pub(crate) fn rotated(&self, r: &Mat3<T>) -> SpatialInertia<T> {
         let [xx, yy, zz, xy, xz, yz] = self.inertia_origin;
         let i = Mat3::from_rows([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]);
         let ri = r.mul_mat(&i);
@@ -227,17 +230,18 @@ impl SpatialInertia {
     /// $I' = I + 2 (r\cdot u) E - (r u^\mathsf{T} + u r^\mathsf{T})$ (the parallel-axis theorem
     /// for a reference point that is not the mass centre).
     #[inline]
-    pub(crate) fn shifted(&self, r: Vec3) -> SpatialInertia {
+    pub(crate) fn shifted(&self, r: Vec3<T>) -> SpatialInertia<T> {
         let h = self.first_moment;
-        let u = h + r.scale(0.5 * self.mass);
+        let two = T::from_f64(2.0);
+        let u = h + r.scale(T::from_f64(0.5) * self.mass);
         let [xx, yy, zz, xy, xz, yz] = self.inertia_origin;
         let (ux, uy, uz) = (r.x * u.x, r.y * u.y, r.z * u.z);
         SpatialInertia {
             first_moment: h + r.scale(self.mass),
             inertia_origin: [
-                xx + 2.0 * (uy + uz),
-                yy + 2.0 * (ux + uz),
-                zz + 2.0 * (ux + uy),
+                xx + two * (uy + uz),
+                yy + two * (ux + uz),
+                zz + two * (ux + uy),
                 xy - (r.x * u.y + u.x * r.y),
                 xz - (r.x * u.z + u.x * r.z),
                 yz - (r.y * u.z + u.y * r.z),
@@ -299,7 +303,7 @@ mod tests {
     #[test]
     fn fixed_rotations_are_classified_and_applied_as_the_matrix() {
         use crate::spatial::{rot_x, rot_y, rot_z};
-        assert_eq!(FixedRotation::classify(&Mat3::identity()), None);
+        assert_eq!(FixedRotation::classify(&Mat3::<f64>::identity()), None);
         let si = SpatialInertia::from_body(&body(), &Transform::identity());
         let v = Vec3::new(0.3, -1.1, 0.6);
         for (r, axis) in [

@@ -7,53 +7,53 @@
 //! With everything at one fixed point, the joint motion subspaces need no lever-arm transforms and
 //! composite inertias are plain sums, which keeps the recursive algorithms short.
 
-use super::{Transform, Vec3};
+use super::{Scalar, Transform, Vec3};
 use crate::chain::RigidBody;
 
 /// A spatial motion vector (twist or spatial acceleration) at the world origin.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct Motion {
+pub(crate) struct Motion<T = f64> {
     /// Angular part.
-    pub(crate) ang: Vec3,
+    pub(crate) ang: Vec3<T>,
     /// Linear part: velocity (or acceleration) of the body point at the world origin.
-    pub(crate) lin: Vec3,
+    pub(crate) lin: Vec3<T>,
 }
 
 /// A spatial force vector: moment about the world origin and force, world axes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct Wrench {
+pub(crate) struct Wrench<T = f64> {
     /// Moment about the world origin.
-    pub(crate) moment: Vec3,
+    pub(crate) moment: Vec3<T>,
     /// Force.
-    pub(crate) force: Vec3,
+    pub(crate) force: Vec3<T>,
 }
 
 /// The spatial inertia of a rigid body at the world origin: mass $m$, first moment $h = m c$
 /// ($c$ the world mass centre) and rotational inertia about the world origin
 /// $I_O = R I_c R^\mathsf{T} + m(\lVert c\rVert^2 E - c c^\mathsf{T})$.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct SpatialInertia {
+pub(crate) struct SpatialInertia<T = f64> {
     /// True for a massless frame (zero mass and inertia): its wrenches vanish.
     pub(crate) massless: bool,
-    pub(crate) mass: f64,
-    pub(crate) first_moment: Vec3,
+    pub(crate) mass: T,
+    pub(crate) first_moment: Vec3<T>,
     /// $I_O$, symmetric: `[xx, yy, zz, xy, xz, yz]`.
-    pub(crate) inertia_origin: [f64; 6],
+    pub(crate) inertia_origin: [T; 6],
 }
 
-impl Motion {
+impl<T: Scalar> Motion<T> {
     #[inline]
-    pub(crate) fn new(ang: Vec3, lin: Vec3) -> Self {
+    pub(crate) fn new(ang: Vec3<T>, lin: Vec3<T>) -> Self {
         Motion { ang, lin }
     }
 
     #[inline]
     pub(crate) fn zero() -> Self {
-        Motion::default()
+        Motion::new(Vec3::zeros(), Vec3::zeros())
     }
 
     #[inline]
-    pub(crate) fn scale(self, s: f64) -> Self {
+    pub(crate) fn scale(self, s: T) -> Self {
         Motion::new(self.ang.scale(s), self.lin.scale(s))
     }
 
@@ -74,7 +74,7 @@ impl Motion {
 
     /// The force cross product $V \times^{*} W = (\omega \times n + v \times f,\ \omega \times f)$.
     #[inline]
-    pub(crate) fn cross_force(self, w: Wrench) -> Wrench {
+    pub(crate) fn cross_force(self, w: Wrench<T>) -> Wrench<T> {
         Wrench::new(
             self.ang.cross(w.moment) + self.lin.cross(w.force),
             self.ang.cross(w.force),
@@ -83,27 +83,27 @@ impl Motion {
 
     /// The power pairing $V \cdot W = \omega \cdot n + v \cdot f$.
     #[inline]
-    pub(crate) fn dot(self, w: Wrench) -> f64 {
+    pub(crate) fn dot(self, w: Wrench<T>) -> T {
         self.ang.dot(w.moment) + self.lin.dot(w.force)
     }
 
     /// The velocity (or the acceleration part linear in the spatial acceleration) of the point
     /// `p` (world coordinates): $v + \omega \times p$.
     #[inline]
-    pub(crate) fn at_point(self, p: Vec3) -> Vec3 {
+    pub(crate) fn at_point(self, p: Vec3<T>) -> Vec3<T> {
         self.lin + self.ang.cross(p)
     }
 }
 
-impl Wrench {
+impl<T: Scalar> Wrench<T> {
     #[inline]
-    pub(crate) fn new(moment: Vec3, force: Vec3) -> Self {
+    pub(crate) fn new(moment: Vec3<T>, force: Vec3<T>) -> Self {
         Wrench { moment, force }
     }
 
     #[inline]
     pub(crate) fn zero() -> Self {
-        Wrench::default()
+        Wrench::new(Vec3::zeros(), Vec3::zeros())
     }
 
     #[inline]
@@ -112,12 +112,12 @@ impl Wrench {
     }
 }
 
-impl SpatialInertia {
+impl<T: Scalar> SpatialInertia<T> {
     /// The Newton–Euler equation of one body: the wrench $I a + v \times^* I v$ that gives it
     /// the spatial acceleration `a` at the spatial velocity `v` (zero for a massless body,
     /// without the products).
     #[inline(always)]
-    pub(crate) fn newton_euler(&self, v: Motion, a: Motion) -> Wrench {
+    pub(crate) fn newton_euler(&self, v: Motion<T>, a: Motion<T>) -> Wrench<T> {
         if self.massless {
             Wrench::zero()
         } else {
@@ -127,7 +127,7 @@ impl SpatialInertia {
 
     /// The spatial inertia of `body`, carried by a frame placed at `world_t_frame`.
     #[inline(always)]
-    pub(crate) fn from_body(body: &RigidBody, world_t_frame: &Transform) -> Self {
+    pub(crate) fn from_body(body: &RigidBody<T>, world_t_frame: &Transform<T>) -> Self {
         if body.is_massless() {
             return SpatialInertia::zero();
         }
@@ -137,24 +137,24 @@ impl SpatialInertia {
     /// [`from_body`](Self::from_body) for a body known to have mass (the caller has tested
     /// [`RigidBody::is_massless`], for example once when the chain was built).
     #[inline(always)]
-    pub(crate) fn from_massive_body(body: &RigidBody, world_t_frame: &Transform) -> Self {
+    pub(crate) fn from_massive_body(body: &RigidBody<T>, world_t_frame: &Transform<T>) -> Self {
         let m = body.mass;
         let r = &world_t_frame.rotation;
         let c = world_t_frame.transform_point(body.com);
         // R I_c Rᵀ, symmetric: only the upper triangle is formed. A diagonal central inertia
         // (principal axes along the frame, the common case) needs no R I_c product.
         let ic = &body.inertia.m;
-        let off_diagonal = ic[0][1].to_bits()
-            | ic[0][2].to_bits()
-            | ic[1][0].to_bits()
-            | ic[1][2].to_bits()
-            | ic[2][0].to_bits()
-            | ic[2][1].to_bits();
-        let ri = if off_diagonal == 0 {
+        let diagonal = ic[0][1].is_zero_bits()
+            && ic[0][2].is_zero_bits()
+            && ic[1][0].is_zero_bits()
+            && ic[1][2].is_zero_bits()
+            && ic[2][0].is_zero_bits()
+            && ic[2][1].is_zero_bits();
+        let ri = if diagonal {
             let mut ri = *r;
             for row in ri.m.iter_mut() {
                 for (x, d) in row.iter_mut().zip([ic[0][0], ic[1][1], ic[2][2]]) {
-                    *x *= d;
+                    *x = *x * d;
                 }
             }
             ri
@@ -188,7 +188,9 @@ impl SpatialInertia {
     pub(crate) fn zero() -> Self {
         SpatialInertia {
             massless: true,
-            ..SpatialInertia::default()
+            mass: T::zero(),
+            first_moment: Vec3::zeros(),
+            inertia_origin: [T::zero(); 6],
         }
     }
 
@@ -213,7 +215,7 @@ impl SpatialInertia {
 
     /// $I_O \omega$.
     #[inline]
-    fn rotational(&self, w: Vec3) -> Vec3 {
+    fn rotational(&self, w: Vec3<T>) -> Vec3<T> {
         let [xx, yy, zz, xy, xz, yz] = self.inertia_origin;
         Vec3::new(
             xx * w.x + xy * w.y + xz * w.z,
@@ -224,7 +226,7 @@ impl SpatialInertia {
 
     /// The momentum $I V = (I_O \omega + h \times v,\ m v + \omega \times h)$.
     #[inline]
-    pub(crate) fn mul_motion(&self, v: Motion) -> Wrench {
+    pub(crate) fn mul_motion(&self, v: Motion<T>) -> Wrench<T> {
         Wrench::new(
             self.rotational(v.ang) + self.first_moment.cross(v.lin),
             v.lin.scale(self.mass) + v.ang.cross(self.first_moment),
@@ -262,5 +264,54 @@ mod tests {
             (e_spatial - e_koenig).abs() < 1e-13,
             "{e_spatial} vs {e_koenig}"
         );
+    }
+
+    /// In dual numbers the spatial inertia carries its derivative: along a mass centre and a
+    /// frame angle moving together, against the central difference of the `f64` inertia
+    /// (h = 1e-5; the entries are smooth and O(1), truncation ~h² ≈ 1e-10).
+    #[test]
+    fn dual_inertia_carries_the_derivative() {
+        use crate::spatial::{Dual, Scalar};
+        let body = |s: f64| {
+            RigidBody::new(
+                3.0 + s,
+                Vec3::new(0.4 + s, -0.2, 0.7),
+                Mat3::from_rows([[0.5, 0.02, -0.03], [0.02, 0.4, 0.01], [-0.03, 0.01, 0.3]]),
+            )
+        };
+        let place =
+            |s: f64| Transform::new(rot_z(0.7 + s) * rot_x(-0.4), Vec3::new(1.0, -0.5, 0.3));
+        let lift = |x: f64| Dual::new(x, 0.0);
+        let mut db = body(0.0).map(lift);
+        db.mass.eps = 1.0;
+        db.com.x.eps = 1.0;
+        let t0 = place(0.0);
+        let dt = Transform::new(
+            rot_z(Dual::new(0.7, 1.0)) * rot_x(Dual::constant(-0.4)),
+            Vec3::new(lift(1.0), lift(-0.5), lift(0.3)),
+        );
+        let d = SpatialInertia::from_body(&db, &dt);
+        let h = 1e-5;
+        let (p, m) = (
+            SpatialInertia::from_body(&body(h), &place(h)),
+            SpatialInertia::from_body(&body(-h), &place(-h)),
+        );
+        let fd = |a: f64, b: f64| (a - b) / (2.0 * h);
+        assert_eq!(
+            d.mass.value(),
+            SpatialInertia::from_body(&body(0.0), &t0).mass
+        );
+        assert!((d.mass.eps - 1.0).abs() < 1e-15);
+        for k in 0..6 {
+            let e = fd(p.inertia_origin[k], m.inertia_origin[k]);
+            assert!((d.inertia_origin[k].eps - e).abs() < 1e-8, "I[{k}]");
+        }
+        let h1 = (p.first_moment - m.first_moment).scale(0.5 / h);
+        let dh = Vec3::new(
+            d.first_moment.x.eps,
+            d.first_moment.y.eps,
+            d.first_moment.z.eps,
+        );
+        assert!((dh - h1).norm() < 1e-8);
     }
 }

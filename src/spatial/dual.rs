@@ -29,7 +29,7 @@ use num_traits::{Float, Num, NumCast, One, ToPrimitive, Zero};
 /// at both parts.
 ///
 /// ```
-/// use excavator_dynamics::sensitivity::Dual;
+/// use excavator_dynamics::spatial::Dual;
 /// use num_traits::Float;
 /// // d/dx (x sin x) at x = 2: sin 2 + 2 cos 2.
 /// let x = Dual::variable(2.0);
