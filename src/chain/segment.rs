@@ -2,7 +2,7 @@
 //! move with it, in the form the dynamics algorithms run on.
 
 use super::{Joint, JointKind, MultibodyChain, RigidBody};
-use crate::spatial::{Axis, FixedRotation, SpatialInertia, Transform, Vec3};
+use crate::spatial::{Axis, FixedRotation, Scalar, SpatialInertia, Transform, Vec3};
 
 /// Coordinate `k`'s *segment*: the frame that carries the coordinate together with the fixed
 /// frames after it (they move as one rigid body), and the fixed placement of its joint in the
@@ -25,37 +25,42 @@ use crate::spatial::{Axis, FixedRotation, SpatialInertia, Transform, Vec3};
 /// The constructor classifies the data once (a joint axis along a coordinate axis, an offset
 /// rotation that is the identity or about a coordinate axis, a zero offset translation) so that
 /// the inner loop takes the short form of each transform.
+///
+/// Generic over the scalar (`f64` by default): the offset and the body in
+/// [`Dual`](crate::spatial::Dual) numbers carry their derivatives with respect to a parameter
+/// into the dynamics algorithms, which run on segments in any [`Scalar`]. The joint (its kind and
+/// unit axis) is `f64` data.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Segment {
+pub struct Segment<T = f64> {
     parent: Option<usize>,
-    offset: Transform,
+    offset: Transform<T>,
     joint: Joint,
-    body: RigidBody,
-    pub(crate) link: Link,
-    pub(crate) inertia: SpatialInertia,
+    body: RigidBody<T>,
+    pub(crate) link: Link<T>,
+    pub(crate) inertia: SpatialInertia<T>,
 }
 
 /// The classified shape of a segment's transform (see [`Segment`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Link {
+pub(crate) struct Link<T = f64> {
     /// The joint: its kind and classified axis.
-    pub(crate) joint: JointShape,
+    pub(crate) joint: JointShape<T>,
     /// The offset's rotation, `None` if it is the identity.
-    pub(crate) rotation: Option<FixedRotation>,
+    pub(crate) rotation: Option<FixedRotation<T>>,
     /// The offset's translation, `None` if it is zero.
-    pub(crate) translation: Option<Vec3>,
+    pub(crate) translation: Option<Vec3<T>>,
 }
 
 /// A moving joint with its classified axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum JointShape {
+pub(crate) enum JointShape<T = f64> {
     /// Rotation about the axis.
-    Revolute(Axis),
+    Revolute(Axis<T>),
     /// Translation along the axis.
-    Prismatic(Axis),
+    Prismatic(Axis<T>),
 }
 
-impl Segment {
+impl<T: Scalar> Segment<T> {
     /// A segment from its offset $O_k$ (the joint's placement in the parent segment's frame, the
     /// world for a root), its moving joint and the composite body it carries (in the joint
     /// frame after the motion). Its parent is the world; set another with
@@ -65,16 +70,23 @@ impl Segment {
     /// only build segments for moving joints. The data are not validated here (a unit axis, a
     /// proper rotation, a physical body are the caller's): build segments from a validated chain
     /// with [`of_chain`](Self::of_chain).
-    pub fn new(offset: Transform, joint: Joint, body: RigidBody) -> Self {
+    pub fn new(offset: Transform<T>, joint: Joint, body: RigidBody<T>) -> Self {
         let identity = Transform::identity();
-        let axis = Axis::classify(joint.axis);
+        let a = joint.axis;
+        let axis = Axis::classify(Vec3::new(
+            T::from_f64(a.x),
+            T::from_f64(a.y),
+            T::from_f64(a.z),
+        ));
+        let t = offset.translation;
         let link = Link {
             joint: match joint.kind {
                 JointKind::Revolute => JointShape::Revolute(axis),
                 _ => JointShape::Prismatic(axis),
             },
             rotation: FixedRotation::classify(&offset.rotation),
-            translation: (offset.translation != identity.translation).then_some(offset.translation),
+            translation: (!(t.x.is_exact_zero() && t.y.is_exact_zero() && t.z.is_exact_zero()))
+                .then_some(t),
         };
         Segment {
             parent: None,
@@ -92,6 +104,30 @@ impl Segment {
         self
     }
 
+    /// The parent segment $\lambda(k)$ (`None`: the world).
+    #[inline]
+    pub fn parent(&self) -> Option<usize> {
+        self.parent
+    }
+
+    /// The fixed placement $O_k$ of the joint in the previous segment's frame (the world for the
+    /// first segment).
+    pub fn offset(&self) -> &Transform<T> {
+        &self.offset
+    }
+
+    /// The segment's joint (revolute or prismatic).
+    pub fn joint(&self) -> &Joint {
+        &self.joint
+    }
+
+    /// The composite body of the segment, in its joint frame after the motion.
+    pub fn body(&self) -> &RigidBody<T> {
+        &self.body
+    }
+}
+
+impl Segment {
     /// Coordinate `k`'s segment of `chain`, assembled from its frames: the offsets of the fixed
     /// frames on the path from the parent segment multiplied into its own, the bodies of the
     /// fixed frames below it (reached through fixed joints only) combined with its own
@@ -125,28 +161,6 @@ impl Segment {
             }
         }
         Segment::new(offset, *chain.joint(first), body).with_parent(parent)
-    }
-
-    /// The parent segment $\lambda(k)$ (`None`: the world).
-    #[inline]
-    pub fn parent(&self) -> Option<usize> {
-        self.parent
-    }
-
-    /// The fixed placement $O_k$ of the joint in the previous segment's frame (the world for the
-    /// first segment).
-    pub fn offset(&self) -> &Transform {
-        &self.offset
-    }
-
-    /// The segment's joint (revolute or prismatic).
-    pub fn joint(&self) -> &Joint {
-        &self.joint
-    }
-
-    /// The composite body of the segment, in its joint frame after the motion.
-    pub fn body(&self) -> &RigidBody {
-        &self.body
     }
 }
 

@@ -14,27 +14,27 @@
 //! when $a$ is a coordinate axis.
 
 use crate::chain::{JointShape, Segment};
-use crate::spatial::{Axis, Motion, SpatialInertia, Vec3, Wrench};
+use crate::spatial::{Axis, Motion, Scalar, SpatialInertia, Vec3, Wrench};
 
 /// A segment with its joint coordinate: sine and cosine (revolute) or displacement (prismatic).
 #[derive(Clone, Copy)]
-pub(crate) struct Placed<'a> {
-    seg: &'a Segment,
-    s: f64,
-    c: f64,
-    q: f64,
+pub(crate) struct Placed<'a, T = f64> {
+    seg: &'a Segment<T>,
+    s: T,
+    c: T,
+    q: T,
 }
 
-impl<'a> Placed<'a> {
+impl<'a, T: Scalar> Placed<'a, T> {
     /// Segment `seg` at coordinate `q` with `(s, c)` its sine and cosine (used if revolute).
     #[inline(always)]
-    pub(crate) fn new(seg: &'a Segment, (s, c): (f64, f64), q: f64) -> Self {
+    pub(crate) fn new(seg: &'a Segment<T>, (s, c): (T, T), q: T) -> Self {
         Placed { seg, s, c, q }
     }
 
     /// A wrench about frame `k`'s origin in its axes, about frame `k − 1`'s origin in its axes.
     #[inline(always)]
-    pub(crate) fn wrench_to_parent(&self, w: Wrench) -> Wrench {
+    pub(crate) fn wrench_to_parent(&self, w: Wrench<T>) -> Wrench<T> {
         let link = &self.seg.link;
         let (mut n, mut f) = (w.moment, w.force);
         match link.joint {
@@ -56,7 +56,7 @@ impl<'a> Placed<'a> {
 
     /// A motion of frame `k − 1` (at its origin, its axes), at frame `k`'s origin in its axes.
     #[inline(always)]
-    pub(crate) fn motion_from_parent(&self, m: Motion) -> Motion {
+    pub(crate) fn motion_from_parent(&self, m: Motion<T>) -> Motion<T> {
         let link = &self.seg.link;
         let (mut w, mut v) = (m.ang, m.lin);
         if let Some(p) = link.translation {
@@ -79,7 +79,7 @@ impl<'a> Placed<'a> {
     /// A spatial inertia about frame `k`'s origin in its axes, about frame `k − 1`'s origin in
     /// its axes.
     #[inline(always)]
-    pub(crate) fn inertia_to_parent(&self, si: &SpatialInertia) -> SpatialInertia {
+    pub(crate) fn inertia_to_parent(&self, si: &SpatialInertia<T>) -> SpatialInertia<T> {
         let link = &self.seg.link;
         let mut si = match link.joint {
             JointShape::Revolute(a) => a.rotate_inertia(si, self.s, self.c),
@@ -97,7 +97,7 @@ impl<'a> Placed<'a> {
 
 /// The component of `v` along the axis (a pick for a coordinate axis).
 #[inline(always)]
-fn along(a: Axis, v: Vec3) -> f64 {
+fn along<T: Scalar>(a: Axis<T>, v: Vec3<T>) -> T {
     match a {
         Axis::X => v.x,
         Axis::Y => v.y,
@@ -108,7 +108,7 @@ fn along(a: Axis, v: Vec3) -> f64 {
 
 /// $S^\mathsf{T} W$ for segment `seg`'s motion subspace $S$ in its frame.
 #[inline(always)]
-pub(crate) fn project(seg: &Segment, w: Wrench) -> f64 {
+pub(crate) fn project<T: Scalar>(seg: &Segment<T>, w: Wrench<T>) -> T {
     match seg.link.joint {
         JointShape::Revolute(a) => along(a, w.moment),
         JointShape::Prismatic(a) => along(a, w.force),
@@ -119,7 +119,10 @@ pub(crate) fn project(seg: &Segment, w: Wrench) -> f64 {
 /// its frame): $(I_O a, a \times h)$ for a revolute joint, $(h \times a, m a)$ for a prismatic one
 /// (a column of $I_O$ and two components of $h$ when $a$ is a coordinate axis).
 #[inline(always)]
-pub(crate) fn inertia_times_subspace(seg: &Segment, si: &SpatialInertia) -> Wrench {
+pub(crate) fn inertia_times_subspace<T: Scalar>(
+    seg: &Segment<T>,
+    si: &SpatialInertia<T>,
+) -> Wrench<T> {
     let [xx, yy, zz, xy, xz, yz] = si.inertia_origin;
     let h = si.first_moment;
     match seg.link.joint {
@@ -130,17 +133,18 @@ pub(crate) fn inertia_times_subspace(seg: &Segment, si: &SpatialInertia) -> Wren
                 Axis::Z => Vec3::new(xz, yz, zz),
                 Axis::Other(a) => return si.mul_motion(Motion::new(a, Vec3::zeros())),
             };
-            Wrench::new(moment, a.cross_scaled(h, -1.0))
+            Wrench::new(moment, a.cross_scaled(h, -T::one()))
         }
-        JointShape::Prismatic(a) => {
-            Wrench::new(a.cross_scaled(h, 1.0), a.add_scaled(Vec3::zeros(), si.mass))
-        }
+        JointShape::Prismatic(a) => Wrench::new(
+            a.cross_scaled(h, T::one()),
+            a.add_scaled(Vec3::zeros(), si.mass),
+        ),
     }
 }
 
 /// `m + S x`: the motion `m` plus segment `seg`'s joint moving at rate `x` (both in its frame).
 #[inline(always)]
-pub(crate) fn add_joint_motion(seg: &Segment, m: Motion, x: f64) -> Motion {
+pub(crate) fn add_joint_motion<T: Scalar>(seg: &Segment<T>, m: Motion<T>, x: T) -> Motion<T> {
     match seg.link.joint {
         JointShape::Revolute(a) => Motion::new(a.add_scaled(m.ang, x), m.lin),
         JointShape::Prismatic(a) => Motion::new(m.ang, a.add_scaled(m.lin, x)),
@@ -150,7 +154,7 @@ pub(crate) fn add_joint_motion(seg: &Segment, m: Motion, x: f64) -> Motion {
 /// `m × S x`, the spatial cross product of the motion `m` with segment `seg`'s joint motion at
 /// rate `x`: $(\omega \times a x,\ v \times a x)$ (revolute), $(0,\ \omega \times a x)$ (prismatic).
 #[inline(always)]
-pub(crate) fn cross_joint_motion(seg: &Segment, m: Motion, x: f64) -> Motion {
+pub(crate) fn cross_joint_motion<T: Scalar>(seg: &Segment<T>, m: Motion<T>, x: T) -> Motion<T> {
     match seg.link.joint {
         JointShape::Revolute(a) => Motion::new(a.cross_scaled(m.ang, x), a.cross_scaled(m.lin, x)),
         JointShape::Prismatic(a) => Motion::new(Vec3::zeros(), a.cross_scaled(m.ang, x)),

@@ -97,7 +97,7 @@ pub(crate) use aba::Handle;
 pub use energy::{gravity_potential, kinetic_energy};
 pub(crate) use forward_dynamics::forward_dynamics_prepared;
 pub use forward_dynamics::{forward_dynamics, solve_mass_matrix, ForwardMethod};
-pub use mass_matrix::mass_matrix;
+pub use mass_matrix::{mass_matrix, segments_mass_matrix};
 pub use nonlinear_effects::nonlinear_effects;
 pub use rnea::rnea;
 pub(crate) use world_frame::prepare_world;
