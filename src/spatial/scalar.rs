@@ -39,6 +39,13 @@ pub trait Scalar: Float + Debug + Default + Send + Sync + 'static {
     /// Whether every part is `+0.0` bit for bit (a `-0.0` is not): the test by which the `f64`
     /// inner loop recognises an entry it may skip.
     fn is_zero_bits(self) -> bool;
+
+    /// [`is_zero_bits`](Self::is_zero_bits) of every entry of `xs` (for `f64` one test of the
+    /// entries' bits or-ed together, branch-free).
+    #[inline(always)]
+    fn all_zero_bits<const N: usize>(xs: [Self; N]) -> bool {
+        xs.iter().all(|x| x.is_zero_bits())
+    }
 }
 
 impl Scalar for f64 {
@@ -65,6 +72,11 @@ impl Scalar for f64 {
     #[inline(always)]
     fn is_zero_bits(self) -> bool {
         self.to_bits() == 0
+    }
+
+    #[inline(always)]
+    fn all_zero_bits<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(0, |bits, x| bits | x.to_bits()) == 0
     }
 }
 

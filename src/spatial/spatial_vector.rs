@@ -144,12 +144,8 @@ impl<T: Scalar> SpatialInertia<T> {
         // R I_c Rᵀ, symmetric: only the upper triangle is formed. A diagonal central inertia
         // (principal axes along the frame, the common case) needs no R I_c product.
         let ic = &body.inertia.m;
-        let diagonal = ic[0][1].is_zero_bits()
-            && ic[0][2].is_zero_bits()
-            && ic[1][0].is_zero_bits()
-            && ic[1][2].is_zero_bits()
-            && ic[2][0].is_zero_bits()
-            && ic[2][1].is_zero_bits();
+        let diagonal =
+            T::all_zero_bits([ic[0][1], ic[0][2], ic[1][0], ic[1][2], ic[2][0], ic[2][1]]);
         let ri = if diagonal {
             let mut ri = *r;
             for row in ri.m.iter_mut() {
