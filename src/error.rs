@@ -10,6 +10,11 @@
 pub type Result<T, E = Error> = core::result::Result<T, E>;
 
 /// Everything that can go wrong in this crate.
+///
+/// Every fallible routine returns [`Result<T>`]. Variants carry the data that locates the
+/// problem (the parameter's name, the offending index and value, the time of a failed step), so a
+/// message can be acted on without a debugger. Numerical failures never fall back to a string
+/// catch-all.
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
@@ -379,7 +384,11 @@ fn all_finite(values: &[f64]) -> bool {
 ///
 /// Returns [`Error::DimensionMismatch`] or [`Error::NonFinite`] naming `what`.
 #[inline]
-pub fn check_finite_slice(what: &'static str, values: &[f64], expected: usize) -> Result<()> {
+pub(crate) fn check_finite_slice(
+    what: &'static str,
+    values: &[f64],
+    expected: usize,
+) -> Result<()> {
     if values.len() == expected && all_finite(values) {
         Ok(())
     } else {
@@ -408,11 +417,34 @@ fn finite_slice_error(what: &'static str, values: &[f64], expected: usize) -> Re
     }
 }
 
+/// Checks that a size is `expected`, else [`Error::DimensionMismatch`] naming `what` (the
+/// crate's one size check: slices, flat matrices, workspaces).
+#[inline]
+pub(crate) fn check_len(what: &'static str, found: usize, expected: usize) -> Result<()> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(Error::DimensionMismatch {
+            what,
+            expected,
+            found,
+        })
+    }
+}
+
+/// Checks that a `rows × cols` matrix is `n × n` (rows first), else
+/// [`Error::DimensionMismatch`] naming `what`.
+#[inline]
+pub(crate) fn check_shape(what: &'static str, rows: usize, cols: usize, n: usize) -> Result<()> {
+    check_len(what, rows, n)?;
+    check_len(what, cols, n)
+}
+
 /// Checks that `value` is finite and strictly positive, else [`Error::InvalidParameter`].
 ///
 /// `name` is formatted only on error, so `format_args!("{part}.mass")` costs nothing when
 /// the value is good.
-pub fn check_positive(name: impl core::fmt::Display, value: f64) -> Result<()> {
+pub(crate) fn check_positive(name: impl core::fmt::Display, value: f64) -> Result<()> {
     if !value.is_finite() {
         Err(Error::invalid(name.to_string(), value, "must be finite"))
     } else if value <= 0.0 {
@@ -423,7 +455,7 @@ pub fn check_positive(name: impl core::fmt::Display, value: f64) -> Result<()> {
 }
 
 /// Checks that `value` is finite and non-negative, else [`Error::InvalidParameter`].
-pub fn check_non_negative(name: impl core::fmt::Display, value: f64) -> Result<()> {
+pub(crate) fn check_non_negative(name: impl core::fmt::Display, value: f64) -> Result<()> {
     if !value.is_finite() {
         Err(Error::invalid(name.to_string(), value, "must be finite"))
     } else if value < 0.0 {
@@ -438,7 +470,7 @@ pub fn check_non_negative(name: impl core::fmt::Display, value: f64) -> Result<(
 }
 
 /// Checks that `value` is finite, else [`Error::InvalidParameter`].
-pub fn check_finite(name: impl core::fmt::Display, value: f64) -> Result<()> {
+pub(crate) fn check_finite(name: impl core::fmt::Display, value: f64) -> Result<()> {
     if value.is_finite() {
         Ok(())
     } else {

@@ -95,11 +95,13 @@
 //! - [`system`]: a chain plus its elements: potential, rigidity matrix $B(q)$, damping $C(q)$,
 //!   forward dynamics, static equilibrium, linearization.
 //! - [`linalg`]: small dense kernels (Cholesky, complex LU) on flat storage for the inner loop.
-//! - [`test_models`]: reference chains (pendulums, an excavator-shaped chain) for tests and benches.
+//! - [`test_models`]: the fixtures shared by the tests, the benches and the doctests: reference
+//!   chains (pendulums, an excavator-shaped chain, a four-bar), an excavator-shaped system with
+//!   every element kind, ODE problems with known solutions.
 //! - [`modal`]: generalized eigen-solver, undamped and damped modes, frozen-state analysis,
 //!   frequency response functions ([`FrfSolver`](modal::FrfSolver)).
 //! - [`reference`](mod@reference): the paper's published numbers (Tables 1–3, the matrices A, B, D, V).
-//! - [`workspace`]: the caller-owned buffers that make the inner loop allocation-free.
+//! - [`Workspace`]: the caller-owned buffers that make the inner loop allocation-free.
 //! - [`urdf`]: URDF import into a [`KinematicTree`](chain::KinematicTree) (feature `urdf`) and
 //!   export of any chain.
 //! - [`excavator`]: the BTH-600 model: [`Excavator`](excavator::Excavator),
@@ -123,7 +125,7 @@
 //!   ([`update_model`](updating::update_model)) against matrix entries and frequencies (MAC).
 //! - [`study`]: pose maps and Monte Carlo sweeps of the per-pose analyses, in parallel
 //!   (feature `parallel`), deterministic, failures kept per item.
-//! - [`error`]: the [`Error`] type.
+//! - [`Error`] and [`Result`]: the error type and the crate's `Result<T, E = Error>`.
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
@@ -131,7 +133,7 @@ pub mod chain;
 pub mod constraints;
 pub mod dynamics;
 pub mod elements;
-pub mod error;
+mod error;
 pub mod excavator;
 pub mod hydraulics;
 pub mod kinematics;
@@ -147,7 +149,7 @@ pub mod test_models;
 pub mod updating;
 pub mod urdf;
 pub mod vibration;
-pub mod workspace;
+mod workspace;
 
 pub use error::{Error, Result};
 pub use workspace::Workspace;
@@ -180,7 +182,14 @@ pub struct ReadmeDoctests;
 /// [`Joint`](crate::chain::Joint), [`RigidBody`](crate::chain::RigidBody)), the spatial types
 /// ([`Vec3`](crate::spatial::Vec3), [`Mat3`](crate::spatial::Mat3),
 /// [`Transform`](crate::spatial::Transform), the rotations `rot_x`, `rot_y`, `rot_z`,
-/// `rot_axis`), every force element, the system and its equilibrium, and the modal analysis.
+/// `rot_axis`), every force element, the system and its equilibrium, and the modal analysis;
+/// the extension traits [`ChainDynamics`](crate::dynamics::ChainDynamics) (`chain.mass_matrix(&q)`,
+/// `chain.nonlinear_effects(&q, &qd)`) and [`ToUrdf`](crate::urdf::ToUrdf) (`chain.to_urdf()`);
+/// and every type that a method of these returns ([`Mode`](crate::modal::Mode) of
+/// `modal.modes()`, [`SystemWorkspace`](crate::system::SystemWorkspace) of `ex.workspace()`,
+/// the builders, ...), so a program can name its results without another import. The crate's
+/// `Result<T, E = Error>` takes a second parameter, so a program's own `Result<T, MyError>`
+/// keeps compiling next to the glob import.
 ///
 /// ```
 /// use excavator_dynamics::prelude::*;
@@ -201,25 +210,33 @@ pub struct ReadmeDoctests;
 /// ```
 pub mod prelude {
     pub use crate::chain::{
-        Joint, JointKind, KinematicTree, MultibodyChain, RigidBody, SerialChain,
+        Joint, JointKind, JointLimits, KinematicTree, KinematicTreeBuilder, Mimic, MultibodyChain,
+        RigidBody, SerialChain, SerialChainBuilder,
     };
     pub use crate::constraints::{
         ConstrainedEquilibrium, ConstrainedOde, ConstrainedSystem, ConstraintOptions,
         ConstraintWorkspace, LoopJoint, LoopKind, ManifoldLinearModel,
     };
+    pub use crate::dynamics::{ChainDynamics, ForwardMethod};
     pub use crate::elements::{
-        Attachment, CylinderSpec, Element, ForceLaw, HydraulicCylinder, JointSpring, PointForce,
-        PointSpring, SupportSpring,
+        Attachment, CylinderAtPose, CylinderSpec, CylinderSpecBuilder, Element, ForceLaw,
+        FourBarLinkage, HydraulicCylinder, JointSpring, PointForce, PointLoad, PointSpring,
+        SupportSpring,
     };
     pub use crate::error::{Error, Result};
     pub use crate::excavator::{Coord, Excavator, ExcavatorParams, Pose};
-    pub use crate::modal::{DampedModalAnalysis, Frequency, ModalAnalysis};
-    pub use crate::ode::{OdeSystem, Stepper};
+    pub use crate::kinematics::PointMotion;
+    pub use crate::modal::{
+        DampedModalAnalysis, DampedMode, Frequency, FrfSolver, ModalAnalysis, Mode, Participation,
+        Pole,
+    };
+    pub use crate::ode::{OdeSystem, Solution, Stepper};
     pub use crate::spatial::{rot_axis, rot_x, rot_y, rot_z, Mat3, Transform, Vec3};
     pub use crate::system::{
-        Equilibrium, EquilibriumOptions, EquilibriumWorkspace, LinearModel, MechanicalSystem,
-        StiffnessChoice, SystemWorkspace,
+        Equilibrium, EquilibriumOptions, EquilibriumStats, EquilibriumWorkspace, LinearModel,
+        MechanicalOde, MechanicalSystem, StiffnessChoice, SystemWorkspace,
     };
-    pub use crate::vibration::ResonanceReport;
+    pub use crate::urdf::ToUrdf;
+    pub use crate::vibration::{ResonanceEntry, ResonanceReport};
     pub use crate::workspace::Workspace;
 }

@@ -9,7 +9,11 @@ use crate::linalg::topology::Kernel;
 use crate::spatial::{ArticulatedInertia, Motion, SpatialInertia, Transform, Vec3, Wrench};
 use faer::MatRef;
 
-/// Buffers for one chain (see the [module documentation](self)).
+/// Buffers for one chain: every buffer the kinematics and dynamics algorithms write.
+///
+/// This is Pinocchio's Model/Data split: the chain is immutable data, the workspace is sized
+/// once for it by [`Workspace::new`] and reused for every call, so the inner loop allocates
+/// nothing.
 ///
 /// Results are read through the accessors after the algorithm that writes them has run:
 /// [`world_t_frame`](Self::world_t_frame) after

@@ -236,3 +236,57 @@ fn the_prelude_names_the_types_its_methods_return() -> Result<()> {
     let _report: ResonanceReport = ex.resonance_report(&q, Weighting::Wk)?;
     Ok(())
 }
+
+/// The prelude names the types that the methods of its items return: the modes of a modal
+/// analysis, the poles of a damped one, the builders, the seat's motion and its FRF solver.
+#[test]
+fn the_prelude_names_the_results_of_its_items_methods() -> Result<()> {
+    let ex = Excavator::bth600();
+    let q = ex.static_equilibrium()?;
+    let modal = ex.modal_analysis(&q, StiffnessChoice::Full)?;
+    let _modes: &[Mode] = modal.modes();
+    let damped = ex.damped_modal_analysis(&q)?;
+    let _poles: Vec<Pole> = damped.poles();
+    let _damped_modes: &[DampedMode] = damped.modes();
+    let _builder: SerialChainBuilder = SerialChain::builder();
+    let _tree_builder: KinematicTreeBuilder = KinematicTree::builder();
+    let _method: ForwardMethod = Workspace::new(&ex).forward_method();
+    Ok(())
+}
+
+/// The chain layer describes the machine and nothing else (issue 17, item 3): no file of
+/// `src/chain` imports from `dynamics` or `urdf`; the conveniences on a chain are the
+/// extension traits `ChainDynamics` and `ToUrdf`, which the prelude brings.
+#[test]
+fn the_chain_layer_depends_on_neither_dynamics_nor_urdf() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/chain");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            for layer in [
+                "crate::dynamics",
+                "crate::urdf",
+                "crate::workspace",
+                "crate::Workspace",
+            ] {
+                assert!(
+                    !code.contains(layer),
+                    "{}:{}: the chain layer uses {layer}: {line}",
+                    path.display(),
+                    i + 1
+                );
+            }
+        }
+    }
+    // The conveniences still read as methods of any chain through the prelude.
+    let chain = excavator_dynamics::test_models::excavator_like();
+    let q = [0.0; 6];
+    assert_eq!(chain.mass_matrix(&q).unwrap().nrows(), 6);
+    assert_eq!(chain.nonlinear_effects(&q, &q).unwrap().len(), 6);
+    assert!(chain.to_urdf().contains(r#"<robot name="chain">"#));
+    assert!(Excavator::bth600()
+        .to_urdf()
+        .contains(r#"<robot name="bth600">"#));
+}

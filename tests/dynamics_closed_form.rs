@@ -13,7 +13,7 @@
 //! O(1) quantities (a few dozen operations each).
 
 use excavator_dynamics::chain::{MultibodyChain, STANDARD_GRAVITY as G};
-use excavator_dynamics::dynamics;
+use excavator_dynamics::dynamics::{self, ChainDynamics};
 use excavator_dynamics::test_models::{DoublePendulum, Pendulum};
 use excavator_dynamics::Workspace;
 

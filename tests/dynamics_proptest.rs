@@ -4,7 +4,7 @@ mod common;
 
 use common::{energy_assembly_mass_matrix, max_abs, quadratic_form};
 use excavator_dynamics::chain::{Joint, KinematicTree, MultibodyChain, RigidBody, SerialChain};
-use excavator_dynamics::dynamics::{self, ForwardMethod};
+use excavator_dynamics::dynamics::{self, ChainDynamics, ForwardMethod};
 use excavator_dynamics::kinematics;
 use excavator_dynamics::spatial::{rot_axis, Transform, Vec3};
 use excavator_dynamics::test_models::{excavator_like, DoublePendulum};

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{spd, symmetric, Rng};
-use excavator_dynamics::chain::MultibodyChain;
+use excavator_dynamics::dynamics::ChainDynamics;
 use excavator_dynamics::modal::{
     DampedEigen, DampedMethod, DampedModalAnalysis, ModalAnalysis, Pole,
 };

@@ -6,7 +6,7 @@
 mod common;
 
 use common::{residual, spd, sym_norm, symmetric, with_spectrum, Rng};
-use excavator_dynamics::chain::MultibodyChain;
+use excavator_dynamics::dynamics::ChainDynamics;
 use excavator_dynamics::modal::{
     frozen_state_analysis, Frequency, GeneralizedEigen, ModalAnalysis,
 };

@@ -3,7 +3,7 @@
 //! $\partial K/\partial p$ against high-order central differences of the assembled matrices, and
 //! the eigenvalue sensitivities built on them against central differences of the eigenvalues.
 
-use excavator_dynamics::chain::MultibodyChain;
+use excavator_dynamics::dynamics::ChainDynamics;
 use excavator_dynamics::excavator::{Excavator, ExcavatorParams, Pose};
 use excavator_dynamics::modal::ModalAnalysis;
 use excavator_dynamics::reference::table1_q;

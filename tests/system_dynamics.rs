@@ -5,9 +5,8 @@
 mod system_common;
 use system_common as common;
 
-use excavator_dynamics::chain::{
-    Joint, MultibodyChain, RigidBody, SerialChain, STANDARD_GRAVITY as G,
-};
+use excavator_dynamics::chain::{Joint, RigidBody, SerialChain, STANDARD_GRAVITY as G};
+use excavator_dynamics::dynamics::ChainDynamics;
 use excavator_dynamics::elements::SupportSpring;
 use excavator_dynamics::ode::{integrate, IntegrateOptions, Rk4};
 use excavator_dynamics::spatial::{Transform, Vec3};

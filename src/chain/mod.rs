@@ -52,7 +52,12 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 /// A kinematic tree of rigid bodies connected by revolute, prismatic and fixed joints.
 ///
 /// Implementors provide the data; every algorithm of the crate (kinematics, dynamics, the
-/// mechanical system, URDF export) is written against this trait with static dispatch.
+/// mechanical system, URDF export) is written against this trait with static dispatch, in its
+/// own module: the trait describes the machine and nothing else. The allocating conveniences
+/// `chain.mass_matrix(&q)`, `chain.nonlinear_effects(&q, &qd)` and `chain.to_urdf()` are
+/// extension traits implemented for every chain,
+/// [`ChainDynamics`](crate::dynamics::ChainDynamics) and [`ToUrdf`](crate::urdf::ToUrdf), both
+/// in the prelude.
 pub trait MultibodyChain {
     /// Number of frames (moving and fixed joints).
     fn n_frames(&self) -> usize;
@@ -196,39 +201,8 @@ pub trait MultibodyChain {
         (0..self.n_frames()).map(|i| self.body(i).mass).sum()
     }
 
-    /// The inertia matrix `A(q)` (allocating convenience; see
-    /// [`dynamics::mass_matrix`](crate::dynamics::mass_matrix) for the allocation-free form).
-    ///
-    /// # Errors
-    /// Wrong length or non-finite entries in `q`.
-    fn mass_matrix(&self, q: &[f64]) -> crate::Result<faer::Mat<f64>>
-    where
-        Self: Sized,
-    {
-        let mut ws = crate::Workspace::new(self);
-        crate::dynamics::mass_matrix(self, &mut ws, q)?;
-        Ok(ws.mass_matrix_ref().to_owned())
-    }
-
-    /// The nonlinear effects `c(q, q̇) + g(q)`: Coriolis, centrifugal and gravity generalized
-    /// forces of the rigid bodies (Pinocchio's `nle`). Allocating convenience.
-    ///
-    /// # Errors
-    /// Wrong lengths or non-finite entries in `q`, `qd`.
-    fn nonlinear_effects(&self, q: &[f64], qd: &[f64]) -> crate::Result<Vec<f64>>
-    where
-        Self: Sized,
-    {
-        let mut ws = crate::Workspace::new(self);
-        crate::dynamics::nonlinear_effects(self, &mut ws, q, qd)?;
-        Ok(ws.bias().to_vec())
-    }
-
-    /// The chain as a URDF document (see [`urdf`](crate::urdf)).
-    fn to_urdf(&self) -> String
-    where
-        Self: Sized,
-    {
-        crate::urdf::to_urdf(self, "chain")
+    /// The machine's name (the `<robot name>` of its URDF export). Default: `"chain"`.
+    fn name(&self) -> &str {
+        "chain"
     }
 }

@@ -1,17 +1,5 @@
 //! Constrained accelerations and multipliers (range-space form of the Lagrange equations of the
 //! first kind).
-//!
-//! With the tree's equations $A\ddot q = f$, $f = D - c - g - \partial V_{el}/\partial q - C\dot q$
-//! (everything the [`MechanicalSystem`](crate::system::MechanicalSystem) puts on the right),
-//! the closed mechanism obeys
-//!
-//! $$ A\,\ddot q + \Phi_q^\mathsf{T} \lambda = f, \qquad \Phi_q\,\ddot q = -\dot\Phi_q \dot q, $$
-//!
-//! solved as $a_0 = A^{-1} f$, $Y = A^{-1}\Phi_q^\mathsf{T}$,
-//! $(\Phi_q Y)\,\lambda = \Phi_q a_0 + \dot\Phi_q\dot q$, $\ddot q = a_0 - Y\lambda$: two Cholesky
-//! factorizations ($A$, and the Schur complement $\Phi_q A^{-1}\Phi_q^\mathsf{T}$, positive definite
-//! because the kept rows are independent). The constraint forces on the tree are
-//! $-\Phi_q^\mathsf{T}\lambda$.
 
 use super::system::ConstrainedSystem;
 use super::workspace::ConstraintWorkspace;
@@ -75,6 +63,18 @@ impl<C: MultibodyChain> ConstrainedSystem<C> {
     /// The constrained accelerations $\ddot q$ and multipliers $\lambda$ of a state `(q, qd)` on
     /// the manifold ($\Phi = 0$, $\Phi_q\dot q = 0$; see [`project`](Self::project)), into
     /// [`ConstraintWorkspace::qdd`] and [`ConstraintWorkspace::lambda`]. Allocation-free.
+    ///
+    /// With the tree's equations $A\ddot q = f$, $f = D - c - g - \partial V_{el}/\partial q - C\dot q$
+    /// (everything the [`MechanicalSystem`](crate::system::MechanicalSystem) puts on the right),
+    /// the closed mechanism obeys
+    ///
+    /// $$ A\,\ddot q + \Phi_q^\mathsf{T} \lambda = f, \qquad \Phi_q\,\ddot q = -\dot\Phi_q \dot q, $$
+    ///
+    /// solved as $a_0 = A^{-1} f$, $Y = A^{-1}\Phi_q^\mathsf{T}$,
+    /// $(\Phi_q Y)\,\lambda = \Phi_q a_0 + \dot\Phi_q\dot q$, $\ddot q = a_0 - Y\lambda$: two Cholesky
+    /// factorizations ($A$, and the Schur complement $\Phi_q A^{-1}\Phi_q^\mathsf{T}$, positive definite
+    /// because the kept rows are independent). The constraint forces on the tree are
+    /// $-\Phi_q^\mathsf{T}\lambda$.
     ///
     /// # Errors
     /// Bad lengths or non-finite entries; element errors; a singular inertia matrix;

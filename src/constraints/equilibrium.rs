@@ -1,21 +1,4 @@
 //! Constrained static equilibrium by Newton's method on the KKT system.
-//!
-//! A static equilibrium of the closed mechanism is a stationary point of the Lagrangian
-//! $\mathcal{L}(q, \lambda) = V(q) + \lambda^\mathsf{T}\Phi(q)$:
-//!
-//! $$ \nabla V(q) + \Phi_q^\mathsf{T}\lambda = 0, \qquad \Phi(q) = 0. $$
-//!
-//! Each Newton step solves the KKT system
-//!
-//! $$ \begin{bmatrix} B + \sum_k \lambda_k \nabla^2\Phi_k & \Phi_q^\mathsf{T} \\ \Phi_q & 0 \end{bmatrix}
-//!    \begin{bmatrix} \Delta q \\ \Delta\lambda \end{bmatrix} =
-//!    -\begin{bmatrix} \nabla V + \Phi_q^\mathsf{T}\lambda \\ \Phi \end{bmatrix}, $$
-//!
-//! with $B = \partial^2 V/\partial q^2$ (elastic and gravity) and the loops' exact Hessians, by
-//! LU with partial pivoting. The start is the projection of `q0` onto $\Phi = 0$ and the
-//! least-squares multipliers $(\Phi_q\Phi_q^\mathsf{T})\lambda = -\Phi_q\nabla V$. As for the
-//! unconstrained [`static_equilibrium`](crate::system::MechanicalSystem::static_equilibrium),
-//! external point forces are loads, not part of $V$.
 
 use super::system::ConstrainedSystem;
 use crate::chain::MultibodyChain;
@@ -64,9 +47,25 @@ impl<C: MultibodyChain> ConstrainedSystem<C> {
         h
     }
 
-    /// The static equilibrium of the closed mechanism nearest (in Newton's sense) to `q0` (see
-    /// the [module docs](self)). Stable or not: check the
+    /// The static equilibrium of the closed mechanism nearest (in Newton's sense) to `q0`. Stable or not: check the
     /// [reduced modes](Self::linearize).
+    ///
+    /// A static equilibrium of the closed mechanism is a stationary point of the Lagrangian
+    /// $\mathcal{L}(q, \lambda) = V(q) + \lambda^\mathsf{T}\Phi(q)$:
+    ///
+    /// $$ \nabla V(q) + \Phi_q^\mathsf{T}\lambda = 0, \qquad \Phi(q) = 0. $$
+    ///
+    /// Each Newton step solves the KKT system
+    ///
+    /// $$ \begin{bmatrix} B + \sum_k \lambda_k \nabla^2\Phi_k & \Phi_q^\mathsf{T} \\ \Phi_q & 0 \end{bmatrix}
+    ///    \begin{bmatrix} \Delta q \\ \Delta\lambda \end{bmatrix} =
+    ///    -\begin{bmatrix} \nabla V + \Phi_q^\mathsf{T}\lambda \\ \Phi \end{bmatrix}, $$
+    ///
+    /// with $B = \partial^2 V/\partial q^2$ (elastic and gravity) and the loops' exact Hessians, by
+    /// LU with partial pivoting. The start is the projection of `q0` onto $\Phi = 0$ and the
+    /// least-squares multipliers $(\Phi_q\Phi_q^\mathsf{T})\lambda = -\Phi_q\nabla V$. As for the
+    /// unconstrained [`static_equilibrium`](crate::system::MechanicalSystem::static_equilibrium),
+    /// external point forces are loads, not part of $V$.
     ///
     /// # Errors
     /// Bad `q0`; the projection's errors naming the loop; element errors;

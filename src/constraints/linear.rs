@@ -1,26 +1,5 @@
 //! Linearization on the constraint manifold and the modal analysis of the independent
 //! coordinates.
-//!
-//! On the manifold, admissible variations are $\delta q = N\,\delta q_i$ with the null-space
-//! basis of the kept rows
-//!
-//! $$ N = \begin{bmatrix} I \\ -\Phi_{q_d}^{-1}\Phi_{q_i} \end{bmatrix}
-//!    \quad(\text{rows in the order of } q), \qquad \Phi_q N = 0. $$
-//!
-//! The potential restricted to the manifold, $\tilde V(q_i) = V(q(q_i))$, has the Hessian
-//! $N^\mathsf{T} \nabla^2 V N + \sum_j (\nabla V)_j\,\partial^2 q_j/\partial q_i^2$; with
-//! $\Phi(q(q_i)) \equiv 0$ differentiated twice and the multipliers
-//! $\Phi_{q_d}^\mathsf{T}\lambda = -(\nabla V)_d$ (so that $\nabla V + \Phi_q^\mathsf{T}\lambda$
-//! vanishes on the dependent rows, and on all rows at an equilibrium) the second term becomes
-//! $\sum_k \lambda_k N^\mathsf{T}\nabla^2\Phi_k N$. The small motions about a static
-//! equilibrium therefore obey
-//!
-//! $$ N^\mathsf{T} A N\,\delta\ddot q_i + N^\mathsf{T} C N\,\delta\dot q_i
-//!    + N^\mathsf{T}\Bigl(B + \sum_k \lambda_k \nabla^2\Phi_k\Bigr) N\,\delta q_i = 0, $$
-//!
-//! with $B$ the full rigidity matrix (elastic and gravity). The multiplier term is the
-//! geometric stiffness of the loop forces: without it a loop that carries load has the wrong
-//! frequencies.
 
 use super::system::ConstrainedSystem;
 use crate::chain::MultibodyChain;
@@ -30,8 +9,8 @@ use crate::system::LinearModel;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
-/// The linear model of a closed mechanism in its independent coordinates (see the
-/// [module docs](self)).
+/// The linear model of a closed mechanism in its independent coordinates (see
+/// [`ConstrainedSystem::linearize`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ManifoldLinearModel {
     /// $N$, `dof × mobility`: the full variation $\delta q = N \delta q_i$.
@@ -63,8 +42,8 @@ impl ManifoldLinearModel {
 }
 
 impl<C: MultibodyChain> ConstrainedSystem<C> {
-    /// The null-space basis $N$ of the kept rows at the closed pose `q` (see the
-    /// [module docs](self)).
+    /// The null-space basis $N$ of the kept rows at the closed pose `q` (see
+    /// [`linearize`](Self::linearize)).
     ///
     /// # Errors
     /// Bad `q`; [`Error::LoopSingular`](crate::Error::LoopSingular) at a dead centre.
@@ -105,9 +84,30 @@ impl<C: MultibodyChain> ConstrainedSystem<C> {
     }
 
     /// The linear model on the manifold about the closed pose `q` at rest, usually the
-    /// [static equilibrium](Self::static_equilibrium) (see the [module docs](self)). The
+    /// [static equilibrium](Self::static_equilibrium). The
     /// multipliers are those that balance the potential forces on the dependent rows,
     /// $\Phi_{q_d}^\mathsf{T}\lambda = -(\nabla V)_d$ (the equilibrium's at an equilibrium).
+    ///
+    /// On the manifold, admissible variations are $\delta q = N\,\delta q_i$ with the null-space
+    /// basis of the kept rows
+    ///
+    /// $$ N = \begin{bmatrix} I \\ -\Phi_{q_d}^{-1}\Phi_{q_i} \end{bmatrix}
+    ///    \quad(\text{rows in the order of } q), \qquad \Phi_q N = 0. $$
+    ///
+    /// The potential restricted to the manifold, $\tilde V(q_i) = V(q(q_i))$, has the Hessian
+    /// $N^\mathsf{T} \nabla^2 V N + \sum_j (\nabla V)_j\,\partial^2 q_j/\partial q_i^2$; with
+    /// $\Phi(q(q_i)) \equiv 0$ differentiated twice and the multipliers
+    /// $\Phi_{q_d}^\mathsf{T}\lambda = -(\nabla V)_d$ (so that $\nabla V + \Phi_q^\mathsf{T}\lambda$
+    /// vanishes on the dependent rows, and on all rows at an equilibrium) the second term becomes
+    /// $\sum_k \lambda_k N^\mathsf{T}\nabla^2\Phi_k N$. The small motions about a static
+    /// equilibrium therefore obey
+    ///
+    /// $$ N^\mathsf{T} A N\,\delta\ddot q_i + N^\mathsf{T} C N\,\delta\dot q_i
+    ///    + N^\mathsf{T}\Bigl(B + \sum_k \lambda_k \nabla^2\Phi_k\Bigr) N\,\delta q_i = 0, $$
+    ///
+    /// with $B$ the full rigidity matrix (elastic and gravity). The multiplier term is the
+    /// geometric stiffness of the loop forces: without it a loop that carries load has the wrong
+    /// frequencies.
     ///
     /// # Errors
     /// Bad `q`; [`Error::LoopSingular`](crate::Error::LoopSingular) at a dead centre; element

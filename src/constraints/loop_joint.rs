@@ -1,32 +1,4 @@
 //! [`LoopJoint`]: one joint that closes a kinematic loop, as holonomic equations $\Phi(q) = 0$.
-//!
-//! Both ends are points of frames of the tree: $p_A$ fixed in frame $A$ at `point_a`, $p_B$ fixed
-//! in frame $B$ at `point_b`.
-//!
-//! - **Spherical** (a ball joint; MuJoCo's `<equality><connect>`): the points coincide,
-//!   $\Phi = p_A - p_B \in \mathbb{R}^3$, with Jacobian $\Phi_q = J_{v,A} - J_{v,B}$, bias
-//!   $\dot\Phi_q \dot q = \dot J_{v,A}\dot q - \dot J_{v,B}\dot q$ (the points' accelerations at
-//!   $\ddot q = 0$) and Hessians $\partial^2 p_A/\partial q_i \partial q_j - \partial^2 p_B/\partial q_i \partial q_j$
-//!   from [`point_hessian`].
-//! - **Revolute**: the spherical equations plus the alignment of the axes. With the world axis
-//!   $d = R_A u_A$ of frame $A$ and two unit normals $e_1, e_2 = R_B n_{1,2}$ of frame $B$'s axis
-//!   ($n_k \perp u_B$, fixed in $B$), $\Phi_{3+k} = d \cdot e_k$ (five equations). A direction
-//!   fixed in a frame turns with the frame's revolute joints, $\partial d/\partial q_i = \omega_i \times d$
-//!   ($\omega_i$ the rotational Jacobian's column), so
-//!
-//!   $$ \frac{\partial (d\cdot e)}{\partial q_i} = (\omega_{A,i} - \omega_{B,i}) \cdot (d \times e), \qquad
-//!   \ddot{(d\cdot e)}\big|_{\ddot q = 0} = \ddot d \cdot e + 2\,\dot d \cdot \dot e + d \cdot \ddot e, $$
-//!
-//!   with $\dot d = \omega_A \times d$ and $\ddot d = \dot\omega_A \times d + \omega_A \times \dot d$
-//!   ($\dot\omega_A$ the bias angular acceleration). Second derivatives: for coordinates
-//!   $i \le j$ on the path to the frame (parents first), by the Jacobi identity as in
-//!   [`point_hessian`],
-//!   $\partial^2 d/\partial q_i \partial q_j = \omega_i \times (\omega_j \times d)$, and
-//!   $\partial^2 (d\cdot e) = d_{ij}\cdot e + d_i \cdot e_j + d_j \cdot e_i + d \cdot e_{ij}$.
-//!
-//! A planar loop written with these 3-D equations is redundant: the out-of-plane rows vanish
-//! identically and $\Phi_q$ loses rank. The [`ConstrainedSystem`](super::ConstrainedSystem)
-//! keeps a subset of independent rows chosen by a rank-revealing elimination.
 
 use crate::chain::MultibodyChain;
 use crate::error::{Error, Result};
@@ -46,8 +18,35 @@ pub enum LoopKind {
     Revolute,
 }
 
-/// A joint that closes a loop between frames `frame_a` and `frame_b` of a tree (see the
-/// [module docs](self) for its equations).
+/// A joint that closes a loop between frames `frame_a` and `frame_b` of a tree (its equations below).
+///
+/// Both ends are points of frames of the tree: $p_A$ fixed in frame $A$ at `point_a`, $p_B$ fixed
+/// in frame $B$ at `point_b`.
+///
+/// - **Spherical** (a ball joint; MuJoCo's `<equality><connect>`): the points coincide,
+///   $\Phi = p_A - p_B \in \mathbb{R}^3$, with Jacobian $\Phi_q = J_{v,A} - J_{v,B}$, bias
+///   $\dot\Phi_q \dot q = \dot J_{v,A}\dot q - \dot J_{v,B}\dot q$ (the points' accelerations at
+///   $\ddot q = 0$) and Hessians $\partial^2 p_A/\partial q_i \partial q_j - \partial^2 p_B/\partial q_i \partial q_j$
+///   from [`point_hessian`].
+/// - **Revolute**: the spherical equations plus the alignment of the axes. With the world axis
+///   $d = R_A u_A$ of frame $A$ and two unit normals $e_1, e_2 = R_B n_{1,2}$ of frame $B$'s axis
+///   ($n_k \perp u_B$, fixed in $B$), $\Phi_{3+k} = d \cdot e_k$ (five equations). A direction
+///   fixed in a frame turns with the frame's revolute joints, $\partial d/\partial q_i = \omega_i \times d$
+///   ($\omega_i$ the rotational Jacobian's column), so
+///
+///   $$ \frac{\partial (d\cdot e)}{\partial q_i} = (\omega_{A,i} - \omega_{B,i}) \cdot (d \times e), \qquad
+///   \ddot{(d\cdot e)}\big|_{\ddot q = 0} = \ddot d \cdot e + 2\,\dot d \cdot \dot e + d \cdot \ddot e, $$
+///
+///   with $\dot d = \omega_A \times d$ and $\ddot d = \dot\omega_A \times d + \omega_A \times \dot d$
+///   ($\dot\omega_A$ the bias angular acceleration). Second derivatives: for coordinates
+///   $i \le j$ on the path to the frame (parents first), by the Jacobi identity as in
+///   [`point_hessian`],
+///   $\partial^2 d/\partial q_i \partial q_j = \omega_i \times (\omega_j \times d)$, and
+///   $\partial^2 (d\cdot e) = d_{ij}\cdot e + d_i \cdot e_j + d_j \cdot e_i + d \cdot e_{ij}$.
+///
+/// A planar loop written with these 3-D equations is redundant: the out-of-plane rows vanish
+/// identically and $\Phi_q$ loses rank. The [`ConstrainedSystem`](super::ConstrainedSystem)
+/// keeps a subset of independent rows chosen by a rank-revealing elimination.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoopJoint {
     name: String,

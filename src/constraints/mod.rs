@@ -16,13 +16,13 @@
 //! $f = D - c - g - \partial V_{el}/\partial q - C\dot q$ as in the
 //! [`system`](crate::system) module (the paper's eq. 8 without loops), $\lambda$ the multipliers
 //! (constraint forces $-\Phi_q^\mathsf{T}\lambda$). Differentiated twice, the constraint becomes
-//! $\Phi_q\ddot q = -\dot\Phi_q\dot q$; [`acceleration`] solves both
+//! $\Phi_q\ddot q = -\dot\Phi_q\dot q$; [`acceleration`](ConstrainedSystem::acceleration) solves both
 //! (range-space form, two Cholesky factorizations).
 //!
 //! **Redundant (planar) loops.** The 3-D equations of a planar loop are redundant: the
 //! out-of-plane point equation and both axis equations vanish identically, so $\Phi_q$ has rank
 //! 2 per planar loop instead of 3 or 5. A rank-revealing elimination with complete pivoting
-//! ([`partition`]) keeps $r = \operatorname{rank}\Phi_q$ independent rows at the assembled pose
+//! keeps $r = \operatorname{rank}\Phi_q$ independent rows at the assembled pose
 //! and checks after every projection that the dropped rows still hold.
 //!
 //! **Coordinate partitioning** (Wehage & Haug 1982; Haug, *Computer-Aided Kinematics and
@@ -30,18 +30,17 @@
 //! $p = n - r$ independent coordinates $q_i$ and $r$ dependent ones $q_d$ with
 //! $\Phi_{q_d}$ invertible (or the caller names $q_i$: [`ConstraintOptions::independent`]).
 //! [`ConstrainedOde`] integrates $(q_i, \dot q_i)$ only; each right-hand side recovers $q_d$ by
-//! Newton ([`projection`]) and $\dot q_d$ from $\Phi_{q_d}\dot q_d = -\Phi_{q_i}\dot q_i$, so the
+//! Newton ([`project`](ConstrainedSystem::project)) and $\dot q_d$ from $\Phi_{q_d}\dot q_d = -\Phi_{q_i}\dot q_i$, so the
 //! constraints hold to the Newton tolerance at every state: there is no drift to stabilize
 //! (Baumgarte's terms are not needed). Any stepper of [`ode`](crate::ode) runs it. For an
 //! integrator in all coordinates, [`ConstrainedSystem::project`] projects a state onto
 //! $\Phi = 0$, $\Phi_q\dot q = 0$ after each step.
 //!
 //! **Statics and small motions.** [`static_equilibrium`](ConstrainedSystem::static_equilibrium)
-//! solves $\nabla V + \Phi_q^\mathsf{T}\lambda = 0$, $\Phi = 0$ by Newton on the KKT system
-//! ([`equilibrium`]); [`linearize`](ConstrainedSystem::linearize) restricts the model to the
+//! solves $\nabla V + \Phi_q^\mathsf{T}\lambda = 0$, $\Phi = 0$ by Newton on the KKT system; [`linearize`](ConstrainedSystem::linearize) restricts the model to the
 //! manifold with the null-space basis $N$ of $\Phi_q$: reduced mass $N^\mathsf{T}AN$ and
 //! reduced stiffness $N^\mathsf{T}(B + \sum_k\lambda_k\nabla^2\Phi_k)N$, whose modes are those
-//! of the independent coordinates ([`linear`]).
+//! of the independent coordinates ([`ManifoldLinearModel`]).
 //!
 //! A singular configuration of the partition (a dead centre: $\Phi_{q_d}$ singular) and a loop
 //! that cannot close are errors naming the loop ([`Error::LoopSingular`](crate::Error::LoopSingular),
@@ -85,13 +84,13 @@
 //! # Ok::<(), excavator_dynamics::Error>(())
 //! ```
 
-pub mod acceleration;
-pub mod equilibrium;
-pub mod linear;
-pub mod loop_joint;
+mod acceleration;
+mod equilibrium;
+mod linear;
+mod loop_joint;
 mod ode;
-pub mod partition;
-pub mod projection;
+mod partition;
+mod projection;
 mod system;
 mod workspace;
 

@@ -1,15 +1,5 @@
 //! Projection onto the constraint manifold: dependent coordinates by Newton, dependent
 //! velocities by the velocity equations.
-//!
-//! With the coordinates split into independent $q_i$ and dependent $q_d$ and the kept rows
-//! $\Phi$, the position projection solves $\Phi(q_i, q_d) = 0$ for $q_d$ at fixed $q_i$:
-//!
-//! $$ \Phi_{q_d}\,\Delta q_d = -\Phi(q_i, q_d), \qquad q_d \leftarrow q_d + \Delta q_d, $$
-//!
-//! until $\max_r\lvert\Phi_r\rvert \le$ `tolerance` (quadratic convergence near the manifold, so
-//! from a nearby start the residual ends at rounding level). The velocity projection solves
-//! $\Phi_{q_d}\,\dot q_d = -\Phi_{q_i}\,\dot q_i$. $\Phi_{q_d}$ is LU-factored with partial
-//! pivoting; a singular pivot is a dead centre of the partition.
 
 use super::system::ConstrainedSystem;
 use super::workspace::ConstraintWorkspace;
@@ -156,6 +146,16 @@ impl<C: MultibodyChain> ConstrainedSystem<C> {
     /// `q` and `qd` and overwrites the dependent ones (Newton from the given `q`). This is the
     /// projection to apply after each step of an integrator that runs in all coordinates.
     /// Allocation-free.
+    ///
+    /// With the coordinates split into independent $q_i$ and dependent $q_d$ and the kept rows
+    /// $\Phi$, the position projection solves $\Phi(q_i, q_d) = 0$ for $q_d$ at fixed $q_i$:
+    ///
+    /// $$ \Phi_{q_d}\,\Delta q_d = -\Phi(q_i, q_d), \qquad q_d \leftarrow q_d + \Delta q_d, $$
+    ///
+    /// until $\max_r\lvert\Phi_r\rvert \le$ `tolerance` (quadratic convergence near the manifold, so
+    /// from a nearby start the residual ends at rounding level). The velocity projection solves
+    /// $\Phi_{q_d}\,\dot q_d = -\Phi_{q_i}\,\dot q_i$. $\Phi_{q_d}$ is LU-factored with partial
+    /// pivoting; a singular pivot is a dead centre of the partition.
     ///
     /// # Errors
     /// Bad lengths or non-finite entries; [`Error::LoopNotClosed`] or [`Error::LoopSingular`]

@@ -65,6 +65,9 @@
 //!   against inverse dynamics on random trees).
 //! - [`kinetic_energy`], [`gravity_potential`]: $T$ and $V_g$.
 //!
+//! The allocating twins (`chain.mass_matrix(&q)`, `chain.nonlinear_effects(&q, &qd)`) are the
+//! extension trait [`ChainDynamics`], implemented for every chain and in the prelude.
+//!
 //! **One code path.** Each pass is written once, generic over the tree's parent array; the
 //! workspace picks its instance once when it is built: a serial chain of up to 8 coordinates
 //! gets a kernel of constant size (its loops unroll), longer serial chains and branched trees
@@ -84,6 +87,7 @@
 //! ($O = O_1$).
 
 mod aba;
+mod chain_dynamics;
 mod energy;
 mod forward_dynamics;
 mod link;
@@ -94,6 +98,7 @@ mod world_frame;
 
 pub use aba::aba;
 pub(crate) use aba::Handle;
+pub use chain_dynamics::ChainDynamics;
 pub use energy::{gravity_potential, kinetic_energy};
 pub(crate) use forward_dynamics::forward_dynamics_prepared;
 pub use forward_dynamics::{forward_dynamics, solve_mass_matrix, ForwardMethod};

@@ -1,16 +1,9 @@
-//! The paper's analysis of the excavator in one call (what `examples/bth600.rs` prints and
-//! plots): static equilibrium, undamped modes at the equilibrium (the analogue of Table 2),
-//! damped poles and stability, the free oscillation from an initial offset (Figures 5–10, by
-//! RK4 at 5 µs as in the paper, or Dopri5), and frozen-state modes along the response (the
-//! analogues of Tables 3 and 2 at t = 0.025 s and 0.1 s).
-//!
-//! The modes use the full rigidity matrix $B = B_{el} + B_g$ (the Hessian of the total
-//! potential, the physically consistent small-motion stiffness); the elastic-only frequencies
-//! (the paper's definition of $B$) are reported beside them.
+//! The paper's analysis of the excavator in one call: [`run_analysis`].
 
 use super::model::Excavator;
 use super::pose::Coord;
 use crate::chain::MultibodyChain;
+use crate::dynamics::ChainDynamics;
 use crate::error::{check_finite, Error, Result};
 use crate::modal::{frozen_state_analysis, DampedModalAnalysis, FrozenStateTable, ModalAnalysis};
 use crate::ode::{Dopri5, Dopri5Options, IntegrateOptions, Output, Rk4, Solution};
@@ -141,7 +134,15 @@ impl AnalysisReport {
     }
 }
 
-/// Runs the paper's analysis of `ex` (see the [module documentation](self)).
+/// Runs the paper's analysis of `ex` in one call (what `examples/bth600.rs` prints and
+/// plots): static equilibrium, undamped modes at the equilibrium (the analogue of Table 2),
+/// damped poles and stability, the free oscillation from an initial offset (Figures 5–10, by
+/// RK4 at 5 µs as in the paper, or Dopri5), and frozen-state modes along the response (the
+/// analogues of Tables 3 and 2 at t = 0.025 s and 0.1 s).
+///
+/// The modes use the full rigidity matrix $B = B_{el} + B_g$ (the Hessian of the total
+/// potential, the physically consistent small-motion stiffness); the elastic-only frequencies
+/// (the paper's definition of $B$) are reported beside them.
 ///
 /// # Errors
 /// Bad options; errors of the equilibrium, the modal analyses or the integration.

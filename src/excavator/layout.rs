@@ -1,23 +1,4 @@
-//! The support layout that reproduces a given base stiffness block.
-//!
-//! A support $i$ at $(x_i, y_i, h)$ of the undercarriage frame (z down) with vertical stiffness
-//! $k_i$ moves vertically by $w_i = z_c + y_i\sin\varphi + \cos\varphi(h\cos\theta - x_i\sin\theta)$
-//! under the rotation $R_x(\varphi)R_y(\theta)$; to first order $w_i \approx z_c + y_i\varphi - x_i\theta$.
-//! Its potential $\tfrac12 k_i (w_i - w_{i0})^2$ has the Hessian
-//! $k_i\nabla w_i\nabla w_i^\mathsf{T} + F_i\nabla^2 w_i$ with the preload $F_i = k_i(w_i - w_{i0})$, and at
-//! the level pose $\nabla^2 w_i$ has $\partial^2 w_i/\partial\varphi^2 = \partial^2 w_i/\partial\theta^2 = -h$
-//! as its only entries. Summed over the supports, with the total preload $W = \sum F_i$ (the
-//! machine's weight),
-//!
-//! $$ B_{11} = \sum k_i,\quad B_{12} = \sum k_i y_i,\quad B_{13} = -\sum k_i x_i,\quad
-//!    B_{22} = \sum k_i y_i^2 - W h,\quad B_{23} = -\sum k_i x_i y_i,\quad B_{33} = \sum k_i x_i^2 - W h. $$
-//!
-//! [`diagonal_stance`] inverts these six relations for four supports at the corners of a
-//! rectangle, $x \in \{x_f, x_r\}$, $y = \pm b$, with one stiffness $k_a$ on the diagonal
-//! front-right/rear-left and $k_b$ on the other: with $K = B_{11}$,
-//! $\bar x = -B_{13}/K = (x_f + x_r)/2$, $s = x_f - x_r = 2\sqrt{(B_{33} + Wh)/K - \bar x^2}$,
-//! $b = \sqrt{(B_{22} + W h)/K}$, $k_a + k_b = K/2$, $k_a - k_b = -B_{23}/(b s)$; and
-//! $B_{12} = 0$ holds by symmetry. See `docs/model.md` for the numbers.
+//! The support layout that reproduces a given base stiffness block: [`diagonal_stance`].
 
 use super::params::SupportParams;
 use crate::error::{check_finite, check_positive, Error, Result};
@@ -53,8 +34,26 @@ impl BaseStiffness {
 
 /// Four supports at the corners of a rectangle whose linearized stiffness, with the preload
 /// terms of the total load `weight` (N) carried at depth `height` (m, below O1), equals
-/// `target` (see the [module documentation](self)). The damping of each support is
-/// `damping_time · k_i` (N·s/m).
+/// `target`. The damping of each support is `damping_time · k_i` (N·s/m).
+///
+/// A support $i$ at $(x_i, y_i, h)$ of the undercarriage frame (z down) with vertical stiffness
+/// $k_i$ moves vertically by $w_i = z_c + y_i\sin\varphi + \cos\varphi(h\cos\theta - x_i\sin\theta)$
+/// under the rotation $R_x(\varphi)R_y(\theta)$; to first order $w_i \approx z_c + y_i\varphi - x_i\theta$.
+/// Its potential $\tfrac12 k_i (w_i - w_{i0})^2$ has the Hessian
+/// $k_i\nabla w_i\nabla w_i^\mathsf{T} + F_i\nabla^2 w_i$ with the preload $F_i = k_i(w_i - w_{i0})$, and at
+/// the level pose $\nabla^2 w_i$ has $\partial^2 w_i/\partial\varphi^2 = \partial^2 w_i/\partial\theta^2 = -h$
+/// as its only entries. Summed over the supports, with the total preload $W = \sum F_i$ (the
+/// machine's weight),
+///
+/// $$ B_{11} = \sum k_i,\quad B_{12} = \sum k_i y_i,\quad B_{13} = -\sum k_i x_i,\quad
+///    B_{22} = \sum k_i y_i^2 - W h,\quad B_{23} = -\sum k_i x_i y_i,\quad B_{33} = \sum k_i x_i^2 - W h. $$
+///
+/// This function inverts these six relations for four supports at the corners of a
+/// rectangle, $x \in \{x_f, x_r\}$, $y = \pm b$, with one stiffness $k_a$ on the diagonal
+/// front-right/rear-left and $k_b$ on the other: with $K = B_{11}$,
+/// $\bar x = -B_{13}/K = (x_f + x_r)/2$, $s = x_f - x_r = 2\sqrt{(B_{33} + Wh)/K - \bar x^2}$,
+/// $b = \sqrt{(B_{22} + W h)/K}$, $k_a + k_b = K/2$, $k_a - k_b = -B_{23}/(b s)$; and
+/// $B_{12} = 0$ holds by symmetry. See `docs/model.md` for the numbers.
 ///
 /// Order: front-right $(x_f, +b)$, front-left $(x_f, -b)$, rear-left $(x_r, -b)$,
 /// rear-right $(x_r, +b)$.

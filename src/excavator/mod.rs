@@ -42,9 +42,9 @@
 //! assert_eq!(Coord::Beta.index(), 4);
 //! ```
 
-pub mod analysis;
+mod analysis;
 mod build;
-pub mod layout;
+mod layout;
 mod model;
 mod operator;
 mod params;

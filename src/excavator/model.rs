@@ -4,6 +4,7 @@ use super::build::{build_system, repose_system, CylinderId, PoseScratch};
 use super::params::{BodyParams, ExcavatorParams};
 use super::pose::Pose;
 use crate::chain::{Joint, MultibodyChain, RigidBody, SerialChain};
+use crate::dynamics::ChainDynamics;
 use crate::elements::Element;
 use crate::error::{check_finite_slice, Result};
 use crate::modal::{DampedModalAnalysis, ModalAnalysis};
@@ -361,7 +362,7 @@ impl MultibodyChain for Excavator {
     fn frame_of_coordinate(&self, k: usize) -> Option<usize> {
         self.chain().frame_of_coordinate(k)
     }
-    fn to_urdf(&self) -> String {
-        crate::urdf::to_urdf(self, "bth600")
+    fn name(&self) -> &str {
+        "bth600"
     }
 }

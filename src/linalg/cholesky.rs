@@ -9,18 +9,7 @@
 //! The inner updates run down contiguous columns. Only the lower triangle of the input is read
 //! and only the lower triangle is overwritten with $L$; the strict upper triangle is left as is.
 
-use crate::error::{Error, Result};
-
-fn check_square(what: &'static str, len: usize, n: usize) -> Result<()> {
-    if len != n * n {
-        return Err(Error::DimensionMismatch {
-            what,
-            expected: n * n,
-            found: len,
-        });
-    }
-    Ok(())
-}
+use crate::error::{check_len, Error, Result};
 
 /// Factors the column-major `n × n` matrix `a` in place into its lower Cholesky factor.
 ///
@@ -42,7 +31,7 @@ fn check_square(what: &'static str, len: usize, n: usize) -> Result<()> {
 /// # Ok::<(), excavator_dynamics::Error>(())
 /// ```
 pub fn cholesky_factor_in_place(a: &mut [f64], n: usize, what: &'static str) -> Result<()> {
-    check_square("matrix to factor (n*n entries)", a.len(), n)?;
+    check_len("matrix to factor (n*n entries)", a.len(), n * n)?;
     for j in 0..n {
         let (done, rest) = a.split_at_mut(j * n);
         let col_j = &mut rest[j..n];
@@ -77,7 +66,7 @@ pub fn cholesky_factor_in_place(a: &mut [f64], n: usize, what: &'static str) -> 
 /// # Errors
 /// [`Error::DimensionMismatch`] if `l.len() != n·n` or `b.len() != n`.
 pub fn cholesky_solve_in_place(l: &[f64], n: usize, b: &mut [f64]) -> Result<()> {
-    check_square("Cholesky factor (n*n entries)", l.len(), n)?;
+    check_len("Cholesky factor (n*n entries)", l.len(), n * n)?;
     if b.len() != n {
         return Err(Error::DimensionMismatch {
             what: "right-hand side",

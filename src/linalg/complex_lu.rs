@@ -14,23 +14,12 @@
 //! error of the elimination, Golub & Van Loan §3.3) is treated as zero: the matrix is
 //! numerically singular and [`Error::SingularMatrix`] is returned.
 
-use crate::error::{Error, Result};
+use crate::error::{check_len, Error, Result};
 use faer::c64;
 
 #[inline]
 fn cabs1(z: c64) -> f64 {
     z.re.abs() + z.im.abs()
-}
-
-fn check_len(what: &'static str, found: usize, expected: usize) -> Result<()> {
-    if found != expected {
-        return Err(Error::DimensionMismatch {
-            what,
-            expected,
-            found,
-        });
-    }
-    Ok(())
 }
 
 /// Factors the column-major `n × n` matrix `a` in place: on return its strict lower triangle

@@ -15,6 +15,12 @@ pub use complex_lu::{complex_lu_factor_in_place, complex_lu_solve_in_place};
 pub(crate) use ltdl::{ltdl_factor_in_place, ltdl_solve_in_place};
 pub(crate) use scale::{exponent, norm2, scale_pow2, SumOfSquares};
 
+/// The dot product $a \cdot b$ of two slices (over the shorter one's length), summed in order.
+#[inline]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
 /// The SPD test matrix $A = G G^\mathsf{T} + n I$ (column-major, entries O(n)) from a fixed
 /// pseudo-random $G$, for the factorization tests.
 #[cfg(test)]

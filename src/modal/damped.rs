@@ -33,8 +33,8 @@
 
 use super::gevd::GeneralizedEigen;
 use super::hqr::real_eigenvalues;
-use super::input::{check_finite_mat, check_shape};
-use crate::error::{Error, Result};
+use super::input::check_finite_mat;
+use crate::error::{check_shape, Error, Result};
 use faer::c64;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{evd_real, evd_scratch, ComputeEigenvectors};
@@ -208,7 +208,7 @@ impl DampedEigen {
     ) -> Result<()> {
         self.computed = false;
         let n = self.n;
-        check_shape("C", c, n)?;
+        check_shape("C", c.nrows(), c.ncols(), n)?;
         check_finite_mat("C", c)?;
         self.undamped.compute(m, k, true)?;
         for j in 0..n {

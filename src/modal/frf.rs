@@ -1,8 +1,8 @@
 //! Frequency response functions of a linear model: [`FrfSolver`] (the math is in its docs),
 //! [`Frf`], the frequency grids.
 
-use super::input::{check_finite_mat, check_shape};
-use crate::error::{check_finite_slice, Error, Result};
+use super::input::check_finite_mat;
+use crate::error::{check_finite_slice, check_shape, Error, Result};
 use crate::linalg::{complex_lu_factor_in_place, complex_lu_solve_in_place};
 use crate::system::LinearModel;
 use faer::{c64, MatRef};
@@ -135,9 +135,9 @@ impl FrfSolver {
                 found: 0,
             });
         }
-        check_shape("M", m, n)?;
-        check_shape("C", c, n)?;
-        check_shape("K", k, n)?;
+        check_shape("M", m.nrows(), m.ncols(), n)?;
+        check_shape("C", c.nrows(), c.ncols(), n)?;
+        check_shape("K", k.nrows(), k.ncols(), n)?;
         check_finite_mat("M", m)?;
         check_finite_mat("C", c)?;
         check_finite_mat("K", k)?;

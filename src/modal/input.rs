@@ -1,6 +1,6 @@
 //! Input checks shared by the eigen-solvers: sizes, finiteness, symmetry.
 
-use crate::error::{Error, Result};
+use crate::error::{check_shape, Error, Result};
 use faer::MatRef;
 
 /// Default relative asymmetry tolerance: an input matrix `a` is accepted as symmetric when
@@ -10,25 +10,6 @@ use faer::MatRef;
 /// ulps of the largest entry, about `1e-15` relative) and matrices printed to ten significant
 /// digits, and rejects a genuinely non-symmetric matrix (a gyroscopic or follower-force term).
 pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
-
-/// Checks that `a` is `n × n`, naming `what` in the error.
-pub(crate) fn check_shape(what: &'static str, a: MatRef<'_, f64>, n: usize) -> Result<()> {
-    if a.nrows() != n {
-        return Err(Error::DimensionMismatch {
-            what,
-            expected: n,
-            found: a.nrows(),
-        });
-    }
-    if a.ncols() != n {
-        return Err(Error::DimensionMismatch {
-            what,
-            expected: n,
-            found: a.ncols(),
-        });
-    }
-    Ok(())
-}
 
 /// Checks that every entry of `a` is finite (the index is flat, column-major).
 pub(crate) fn check_finite_mat(what: &'static str, a: MatRef<'_, f64>) -> Result<()> {
@@ -72,7 +53,7 @@ pub(crate) fn load_symmetric(
     tolerance: f64,
     out: &mut [f64],
 ) -> Result<()> {
-    check_shape(what, a, n)?;
+    check_shape(what, a.nrows(), a.ncols(), n)?;
     copy_col_major(a, out);
     let mut scale = 0.0_f64;
     let mut finite = true;
@@ -115,11 +96,6 @@ pub(crate) fn load_symmetric(
     Ok(())
 }
 
-/// Checks a vector's length and finiteness (a thin wrapper kept for symmetry of the call sites).
-pub(crate) fn check_vector(what: &'static str, v: &[f64], n: usize) -> Result<()> {
-    crate::error::check_finite_slice(what, v, n)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -143,7 +119,7 @@ mod tests {
     #[test]
     fn shape_and_finiteness_errors_name_the_matrix() {
         let a = faer::Mat::<f64>::zeros(2, 3);
-        let e = check_shape("M", a.as_ref(), 2).unwrap_err();
+        let e = check_shape("M", a.nrows(), a.ncols(), 2).unwrap_err();
         assert!(matches!(
             e,
             Error::DimensionMismatch {

@@ -2,8 +2,8 @@
 
 use super::frequency::Frequency;
 use super::gevd::GeneralizedEigen;
-use super::input::check_vector;
-use crate::error::{Error, Result};
+use crate::error::{check_finite_slice, Error, Result};
+use crate::linalg::dot;
 use core::fmt;
 use faer::{Mat, MatRef};
 use std::sync::Arc;
@@ -308,7 +308,7 @@ impl ModalAnalysis {
     /// [`Error::InvalidParameter`] if $r^\mathsf{T} M r = 0$ (i.e. `r = 0`); [`Error::NonFinite`]
     /// if $r^\mathsf{T} M r$ or a participation overflows.
     pub fn participation(&self, r: &[f64]) -> Result<Vec<Participation>> {
-        check_vector("influence vector", r, self.n)?;
+        check_finite_slice("influence vector", r, self.n)?;
         let mr = mat_vec(self.n, &self.mass, r);
         let total = dot(r, &mr);
         if !total.is_finite() {
@@ -377,12 +377,8 @@ impl fmt::Display for ModalAnalysis {
     }
 }
 
-pub(crate) fn mat_vec(n: usize, a: &[f64], x: &[f64]) -> Vec<f64> {
+fn mat_vec(n: usize, a: &[f64], x: &[f64]) -> Vec<f64> {
     (0..n)
         .map(|i| (0..n).map(|j| a[i + j * n] * x[j]).sum())
         .collect()
-}
-
-pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

@@ -28,9 +28,10 @@
 //! the failed step.
 
 use super::options::AdaptiveOptions;
-use super::stepper::{check_len, check_step};
+use super::stepper::check_step;
 use super::tableau::{accumulate, explicit_stages, ButcherTableau};
 use super::{OdeSystem, Stats, StepOutcome};
+use crate::error::check_len;
 use crate::{Error, Result};
 
 /// Buffers and controller state of an FSAL embedded pair with `S` stages.
@@ -147,7 +148,7 @@ impl<const S: usize> EmbeddedCore<S> {
         h: f64,
     ) -> Result<Attempt> {
         let n = self.n;
-        check_len("x", x, n)?;
+        check_len("x", x.len(), n)?;
         check_step("h", h)?;
         if 0.1 * h <= t.abs() * f64::EPSILON {
             return Err(Error::StepSizeTooSmall { t, h });
@@ -275,8 +276,8 @@ pub(crate) fn check_start<Sys: OdeSystem + ?Sized>(
     h0: Option<f64>,
     opts: &AdaptiveOptions,
 ) -> Result<f64> {
-    check_len("x0", x0, n)?;
-    check_len("system state (OdeSystem::dim)", x0, system.dim())?;
+    check_len("x0", x0.len(), n)?;
+    check_len("system state (OdeSystem::dim)", x0.len(), system.dim())?;
     if let Some(h) = h0 {
         check_step("step", h)?;
     }
@@ -351,7 +352,7 @@ pub(crate) fn initial_step<Sys: OdeSystem + ?Sized>(
 /// Checks that `t` lies in the step from `t0` to `t0 + h` (up to a rounding-sized slack) and
 /// returns `theta = (t - t0) / h`, clamped to the unit interval.
 pub(crate) fn dense_theta(t: f64, t0: f64, h: f64, out: &[f64], n: usize) -> Result<f64> {
-    check_len("out", out, n)?;
+    check_len("out", out.len(), n)?;
     let slack = 1e-9 * h;
     if h == 0.0 || t.is_nan() || t < t0 - slack || t > t0 + h + slack {
         return Err(Error::InvalidOption {

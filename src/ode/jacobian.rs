@@ -13,8 +13,8 @@
 //! \approx 1.5 \cdot 10^{-8}$ relative, plenty for the simplified Newton iteration, whose
 //! convergence rate depends on $\|J - J_{\text{exact}}\|$ only linearly.
 
-use super::stepper::check_len;
 use super::OdeSystem;
+use crate::error::check_len;
 use crate::Result;
 
 /// Writes the forward-difference Jacobian of `system` at `(t, x)` into `jac` (column-major
@@ -72,10 +72,10 @@ pub(crate) fn check_jacobian_args(
     jac: &[f64],
     scratch: &[f64],
 ) -> Result<()> {
-    check_len("x", x, n)?;
-    check_len("f_x", f_x, n)?;
-    check_len("jac (n*n entries)", jac, n * n)?;
-    check_len("jacobian scratch (2n entries)", scratch, 2 * n)
+    check_len("x", x.len(), n)?;
+    check_len("f_x", f_x.len(), n)?;
+    check_len("jac (n*n entries)", jac.len(), n * n)?;
+    check_len("jacobian scratch (2n entries)", scratch.len(), 2 * n)
 }
 
 /// The forward-difference increment of a state component `v`: $\sqrt{\varepsilon \max(10^{-5},

@@ -1,8 +1,9 @@
 //! The classic fixed-step fourth-order Runge–Kutta method, the paper's integrator.
 
-use super::stepper::{check_len, check_step};
+use super::stepper::check_step;
 use super::tableau::{accumulate, explicit_stages, RK4};
 use super::{OdeSystem, Stats, StepOutcome, Stepper};
+use crate::error::check_len;
 use crate::Result;
 
 /// The classic fixed-step fourth-order Runge–Kutta method, the paper's integrator.
@@ -79,8 +80,8 @@ impl Stepper for Rk4 {
         _t_end: f64,
         h0: Option<f64>,
     ) -> Result<f64> {
-        check_len("x0", x0, self.n)?;
-        check_len("system state (OdeSystem::dim)", x0, system.dim())?;
+        check_len("x0", x0.len(), self.n)?;
+        check_len("system state (OdeSystem::dim)", x0.len(), system.dim())?;
         let h = h0.ok_or(crate::Error::InvalidOption {
             name: "step",
             value: f64::NAN,
@@ -98,7 +99,7 @@ impl Stepper for Rk4 {
         x: &mut [f64],
         h: f64,
     ) -> Result<StepOutcome> {
-        check_len("x", x, self.n)?;
+        check_len("x", x.len(), self.n)?;
         check_step("h", h)?;
         self.stats.rhs_evaluations +=
             explicit_stages(&RK4, system, t, x, h, &mut self.k, &mut self.xs, 0)?;

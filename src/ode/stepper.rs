@@ -136,16 +136,3 @@ pub(crate) fn check_step(name: &'static str, h: f64) -> Result<()> {
         })
     }
 }
-
-/// Checks that a slice has `n` components, else [`Error::DimensionMismatch`](crate::Error::DimensionMismatch).
-pub(crate) fn check_len(what: &'static str, v: &[f64], n: usize) -> Result<()> {
-    if v.len() == n {
-        Ok(())
-    } else {
-        Err(crate::Error::DimensionMismatch {
-            what,
-            expected: n,
-            found: v.len(),
-        })
-    }
-}

@@ -5,6 +5,7 @@ use super::difference::{DifferenceOptions, MatrixDerivative};
 use super::model::ParametricModel;
 use super::table::SensitivityTable;
 use crate::error::{Error, Result};
+use crate::linalg::dot;
 use crate::modal::ModalAnalysis;
 use faer::Mat;
 
@@ -179,10 +180,6 @@ pub(crate) fn from_parts<P: ParametricModel + ?Sized>(
         derivatives,
         modal,
     })
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 #[cfg(test)]

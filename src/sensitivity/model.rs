@@ -212,7 +212,7 @@ impl ParametricModel for ExcavatorModel {
     }
 
     fn matrices(&self, p: &[f64]) -> Result<(Mat<f64>, Mat<f64>)> {
-        use crate::chain::MultibodyChain;
+        use crate::dynamics::ChainDynamics;
         let ex = self.excavator_at(p)?;
         let q = self.configuration_of(&ex)?;
         let m = ex.mass_matrix(&q)?;

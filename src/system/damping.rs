@@ -1,9 +1,8 @@
 //! Damping matrix $C(q)$ and applied generalized forces $D(t, q, \dot q)$ (paper, eq. 7).
 
-use super::potential::{check_len, check_shape};
 use super::{MechanicalSystem, SystemWorkspace};
 use crate::chain::MultibodyChain;
-use crate::error::{check_finite, check_finite_slice, Result};
+use crate::error::{check_finite, check_finite_slice, check_len, check_shape, Result};
 use faer::{Mat, MatMut, MatRef};
 
 impl<C: MultibodyChain> MechanicalSystem<C> {

@@ -1,10 +1,9 @@
 //! The equations of motion: forward dynamics (paper, eq. 8–10) and the residual of eq. 3.
 
-use super::potential::check_len;
 use super::{MechanicalSystem, SystemWorkspace};
 use crate::chain::MultibodyChain;
 use crate::dynamics;
-use crate::error::{check_finite, check_finite_slice, Result};
+use crate::error::{check_finite, check_finite_slice, check_len, Result};
 
 impl<C: MultibodyChain> MechanicalSystem<C> {
     /// `ws.force` $= D - \partial V_{el}/\partial q - C\dot q$ (after `prepare`).

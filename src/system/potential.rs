@@ -2,7 +2,7 @@
 
 use super::{gravity, MechanicalSystem, SystemWorkspace};
 use crate::chain::MultibodyChain;
-use crate::error::{check_finite_slice, Error, Result};
+use crate::error::{check_finite_slice, check_len, check_shape, Result};
 use faer::{Mat, MatMut, MatRef};
 
 /// Which parts of the potential a routine takes.
@@ -153,7 +153,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     ///
     /// # Errors
     /// Bad `q` or workspace; element geometry errors (coinciding points, a cylinder out of stroke);
-    /// [`Error::NonFinite`] naming the potential (its gradient, the rigidity matrix for those
+    /// [`Error::NonFinite`](crate::Error::NonFinite) naming the potential (its gradient, the rigidity matrix for those
     /// routines) if it overflows.
     pub fn potential_with(&self, ws: &mut SystemWorkspace, q: &[f64]) -> Result<f64> {
         self.potential_parts(ws, q, Parts::ALL)
@@ -291,20 +291,4 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     pub fn gravity_rigidity_matrix(&self, q: &[f64]) -> Result<Mat<f64>> {
         self.hessian_owned(q, Parts::GRAVITY)
     }
-}
-
-pub(crate) fn check_len(what: &'static str, found: usize, expected: usize) -> Result<()> {
-    if found != expected {
-        return Err(Error::DimensionMismatch {
-            what,
-            expected,
-            found,
-        });
-    }
-    Ok(())
-}
-
-pub(crate) fn check_shape(what: &'static str, rows: usize, cols: usize, n: usize) -> Result<()> {
-    check_len(what, rows, n)?;
-    check_len(what, cols, n)
 }

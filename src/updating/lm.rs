@@ -2,7 +2,7 @@
 //! problems (formulas in the [module documentation](super)).
 
 use crate::error::{check_finite_slice, check_positive, Error, Result};
-use crate::linalg::{cholesky_factor_in_place, cholesky_solve_in_place};
+use crate::linalg::{cholesky_factor_in_place, cholesky_solve_in_place, dot};
 use faer::Mat;
 
 /// A least-squares problem $\min_x \tfrac12\lVert r(x)\rVert^2$ with weighted residuals $r$.
@@ -437,10 +437,6 @@ fn condition_and_covariance(
         }
     }
     (condition, Some(cov))
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 #[cfg(test)]

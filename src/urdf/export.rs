@@ -1,48 +1,4 @@
-//! URDF export of a [`MultibodyChain`], to load the machine in Pinocchio, Drake, MuJoCo or rviz.
-//!
-//! The document has one link per frame plus the root link `world`, and one joint per frame,
-//! named as the frame (for the excavator: `z_c`, `phi`, `theta`, `platform`, `alpha`, `beta`,
-//! `gamma`), written in frame order, so the moving joints appear in `q` order and the fixed
-//! offsets (the slewed platform) as `fixed` joints:
-//!
-//! - joint `i`: `type` `prismatic`, `revolute` or `fixed`; `parent` the link of frame
-//!   [`parent(i)`](MultibodyChain::parent) (`world` for `None`: a tree is written as a tree),
-//!   `child` the link `<frame name>_link`; `<origin xyz rpy>` the
-//!   fixed placement `parent_t_joint(i)` (URDF's roll-pitch-yaw: $R = R_z(y)R_y(p)R_x(r)$);
-//!   `<axis xyz>` the joint axis in the joint frame; a `<limit>` wide enough never to bind
-//!   (URDF requires one: ±2π rad, ±10 m, effort and velocity large);
-//! - link `<frame name>_link`: an `<inertial>` with the mass, `<origin xyz>` at the mass centre
-//!   (no rotation) and the central inertia tensor in the frame's axes, exactly the crate's
-//!   [`RigidBody`]; massless frames have no `<inertial>`. Bodies with
-//!   mass get a `<visual>` box of the uniform cuboid with the same principal moments, only so
-//!   that rviz shows something.
-//!
-//! Numbers are written with Rust's shortest round-trip formatting, so parsing them back gives
-//! the same `f64`s. A URDF importer that numbers joints depth first in document order (this
-//! crate's [`from_str`](super::from_str), Pinocchio) gives the chain's own coordinate order
-//! back when the chain's frames are numbered depth first (every serial chain; a tree whose
-//! subtrees are contiguous); other trees come back with their coordinates in depth-first order.
-//!
-//! **Gravity.** URDF does not carry gravity. The crate's world has **z down** with gravity
-//! $+9.80665$ m/s² along $+z$; set the simulator's gravity to the chain's
-//! [`gravity()`](crate::chain::MultibodyChain::gravity) (Pinocchio:
-//! `model.gravity.linear = np.array([0, 0, 9.80665])`; Drake:
-//! `plant.mutable_gravity_field().set_gravity_vector([0, 0, 9.80665])`; MuJoCo:
-//! `<option gravity="0 0 9.80665"/>`). Then Pinocchio's `crba(model, data, q)` reproduces
-//! [`mass_matrix`](crate::chain::MultibodyChain::mass_matrix) and `nle(model, data, q, v)`
-//! reproduces [`nonlinear_effects`](crate::chain::MultibodyChain::nonlinear_effects) with the same
-//! `q` (the crate's joint order is the URDF's). This crate's importer gives an imported tree
-//! URDF's z-up gravity $(0, 0, -9.80665)$; to read the document back as the same machine, set
-//! the chain's gravity again (`urdf::from_str(&doc)?.with_gravity(chain.gravity())`). The springs, supports and cylinders are force
-//! elements, not part of URDF. MuJoCo rejects massless moving bodies: when importing, add
-//! `<mujoco><compiler boundmass="1e-6" boundinertia="1e-9"/></mujoco>` inside `<robot>` (the two
-//! massless frames `z_c_link` and `phi_link` only carry the base's translation and roll).
-//!
-//! ```
-//! use excavator_dynamics::prelude::*;
-//! let urdf = Excavator::bth600().to_urdf();
-//! assert!(urdf.contains(r#"<joint name="alpha" type="revolute">"#));
-//! ```
+//! URDF export of a [`MultibodyChain`] (the format: the [module documentation](super)).
 
 use crate::chain::{JointKind, MultibodyChain, RigidBody};
 use crate::spatial::{Mat3, Transform};
@@ -53,7 +9,25 @@ const REVOLUTE_LIMIT: f64 = 2.0 * core::f64::consts::PI;
 /// Limit written for prismatic joints, m.
 const PRISMATIC_LIMIT: f64 = 10.0;
 
-/// The chain as a URDF document named `robot_name` (see the [module documentation](self)).
+/// Every chain's URDF export as a method, `chain.to_urdf()`: the document [`to_urdf`] writes,
+/// named by the chain's [`name`](MultibodyChain::name). Implemented for every
+/// [`MultibodyChain`], in the prelude.
+///
+/// ```
+/// use excavator_dynamics::prelude::*;
+/// let doc = Excavator::bth600().to_urdf();
+/// assert!(doc.contains(r#"<robot name="bth600">"#));
+/// ```
+pub trait ToUrdf: MultibodyChain {
+    /// The chain as a URDF document named [`self.name()`](MultibodyChain::name).
+    fn to_urdf(&self) -> String {
+        to_urdf(self, self.name())
+    }
+}
+
+impl<C: MultibodyChain + ?Sized> ToUrdf for C {}
+
+/// The chain as a URDF document named `robot_name` (see the [module documentation](super)).
 pub fn to_urdf<C: MultibodyChain + ?Sized>(chain: &C, robot_name: &str) -> String {
     let mut s = String::new();
     s.push_str("<?xml version=\"1.0\"?>\n");

@@ -1,82 +1,5 @@
-//! URDF import: a URDF document as a validated [`KinematicTree`] (feature `urdf`).
-//!
-//! **What is read.**
-//! - `<joint>` of type `revolute`, `continuous` (one angle, no position limits: where
-//!   Pinocchio stores a continuous joint's configuration as (cos q, sin q), the tree's
-//!   coordinate is q itself; velocities agree), `prismatic`
-//!   and `fixed`; `floating` and `planar` joints are refused with an error that says so (the
-//!   tree has a fixed base; a free base is six joints of the crate's own, three prismatic and
-//!   three revolute, as the excavator's undercarriage). Unknown types are refused too.
-//! - `<origin xyz rpy>` of a joint: the fixed placement of the joint frame in the parent link's
-//!   frame, $R = R_z(y)\,R_y(p)\,R_x(r)$ (URDF's roll-pitch-yaw); both attributes default to
-//!   zero, and so does a missing `<origin>`.
-//! - `<axis xyz>`: the joint axis in the joint frame, default `1 0 0`, normalized; a zero axis
-//!   is an error.
-//! - `<limit lower upper effort velocity>`: required for revolute and prismatic joints (as
-//!   urdfdom requires it), with `effort` and `velocity` required and `lower`, `upper` defaulting
-//!   to 0; optional for continuous joints, whose position limits are ignored (±∞). Stored
-//!   ([`KinematicTree::limits`]), not enforced.
-//! - `<mimic joint multiplier offset>` (defaults 1 and 0): the joint stays an independent
-//!   coordinate, as Pinocchio models it by default, and the relation is listed
-//!   ([`KinematicTree::mimics`]); the driving joint must exist and move.
-//! - `<inertial>` of a link: `<mass value>`, `<inertia ixx ixy ixz iyy iyz izz>` (all required)
-//!   and its own `<origin xyz rpy>`: the mass centre is `xyz` in the link frame and the tensor,
-//!   given in the axes rotated by `rpy`, is rotated into the link's axes,
-//!   $I_\text{link} = R\,I\,R^\mathsf{T}$. A link without `<inertial>` is massless.
-//!
-//! Everything else (`<visual>`, `<collision>`, `<dynamics>`, `<calibration>`,
-//! `<safety_controller>`, `<transmission>`, `<gazebo>`, materials) is ignored.
-//!
-//! **The tree.** One frame per joint, named as the joint: frame $i$ is joint $i$'s frame and
-//! carries the joint's child link (its body, in the child link's frame, which is the joint
-//! frame after the joint's motion). Its parent frame is the joint whose child is the parent
-//! link, or the world if the parent link is the root. The root link is the fixed base: it
-//! never moves, so its `<inertial>` (validated like any other) does not enter the dynamics.
-//! Fixed joints become fixed frames, which the tree merges into their parent's segment.
-//! Frames are numbered depth first from the root link, the children of a link in the order
-//! their joints appear in the document: the coordinates are Pinocchio's, in the same order, and
-//! [`coordinate_name(k)`](crate::chain::MultibodyChain::coordinate_name) is the URDF name of
-//! joint $k$. Gravity is $(0, 0, -9.80665)$ m/s²: a URDF world is z up (REP 103); set another
-//! with [`KinematicTree::with_gravity`].
-//!
-//! **Bad documents** give [`Error::Urdf`] naming the element (`joint "elbow" <axis>`) and its
-//! line, never a panic: text that is not XML, a root element that is not `<robot>`, a missing
-//! required element or attribute, a number that does not parse or is not finite, a joint whose
-//! parent or child link does not exist, a link that is the child of two joints, two links or
-//! joints of one name, joints that form a cycle or leave two roots, a negative mass, an inertia
-//! tensor that is not positive semi-definite or violates the triangle inequality
-//! ([`RigidBody::validate`]), inconsistent limits, a mimic of a joint that does not exist, and a
-//! robot with no joint (a tree needs a frame).
-//!
-//! ```
-//! use excavator_dynamics::prelude::*;
-//! use excavator_dynamics::urdf;
-//!
-//! let xml = r#"<robot name="pendulum">
-//!   <link name="base"/>
-//!   <link name="arm">
-//!     <inertial>
-//!       <origin xyz="0 0 -0.5"/>
-//!       <mass value="2"/>
-//!       <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.001"/>
-//!     </inertial>
-//!   </link>
-//!   <joint name="swing" type="continuous">
-//!     <parent link="base"/>
-//!     <child link="arm"/>
-//!     <axis xyz="0 1 0"/>
-//!   </joint>
-//! </robot>"#;
-//! let tree = urdf::from_str(xml)?;
-//! assert_eq!(tree.dof(), 1);
-//! assert_eq!(tree.coordinate_name(0), "swing");
-//! // Hanging down under z-up gravity: no torque at rest.
-//! assert!(tree.nonlinear_effects(&[0.0], &[0.0])?[0].abs() < 1e-12);
-//!
-//! let err = urdf::from_str(&xml.replace(r#"link="arm""#, r#"link="leg""#)).unwrap_err();
-//! assert!(err.to_string().contains(r#"joint "swing""#), "{err}");
-//! # Ok::<(), excavator_dynamics::Error>(())
-//! ```
+//! URDF import: a URDF document as a validated [`KinematicTree`] (the format: the [module
+//! documentation](super)).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -89,7 +12,7 @@ use crate::chain::{
 use crate::error::{Error, Result};
 use crate::spatial::{rot_x, rot_y, rot_z, Mat3, Transform, Vec3};
 
-/// Reads the URDF file at `path` (see the [module documentation](self)).
+/// Reads the URDF file at `path` (what is read: the [module documentation](super)).
 ///
 /// # Errors
 /// [`Error::Urdf`] naming the file if it cannot be read; otherwise as [`from_str`].
@@ -100,7 +23,38 @@ pub fn from_file(path: impl AsRef<Path>) -> Result<KinematicTree> {
     from_str(&text)
 }
 
-/// Reads a URDF document (see the [module documentation](self)).
+/// Reads a URDF document (what is read, the tree it builds and the documents it refuses: the
+/// [module documentation](super)).
+///
+/// ```
+/// use excavator_dynamics::prelude::*;
+/// use excavator_dynamics::urdf;
+///
+/// let xml = r#"<robot name="pendulum">
+///   <link name="base"/>
+///   <link name="arm">
+///     <inertial>
+///       <origin xyz="0 0 -0.5"/>
+///       <mass value="2"/>
+///       <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.001"/>
+///     </inertial>
+///   </link>
+///   <joint name="swing" type="continuous">
+///     <parent link="base"/>
+///     <child link="arm"/>
+///     <axis xyz="0 1 0"/>
+///   </joint>
+/// </robot>"#;
+/// let tree = urdf::from_str(xml)?;
+/// assert_eq!(tree.dof(), 1);
+/// assert_eq!(tree.coordinate_name(0), "swing");
+/// // Hanging down under z-up gravity: no torque at rest.
+/// assert!(tree.nonlinear_effects(&[0.0], &[0.0])?[0].abs() < 1e-12);
+///
+/// let err = urdf::from_str(&xml.replace(r#"link="arm""#, r#"link="leg""#)).unwrap_err();
+/// assert!(err.to_string().contains(r#"joint "swing""#), "{err}");
+/// # Ok::<(), excavator_dynamics::Error>(())
+/// ```
 ///
 /// # Errors
 /// [`Error::Urdf`] naming the element at fault, and its line, for every bad document listed in

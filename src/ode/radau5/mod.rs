@@ -8,8 +8,9 @@ use self::coefficients::{eigenvalues, C, DD, T, TI};
 use self::newton_matrices::NewtonMatrices;
 use super::embedded::{check_start, dense_theta, initial_step};
 use super::options::AdaptiveOptions;
-use super::stepper::{check_len, check_step};
+use super::stepper::check_step;
 use super::{OdeSystem, Stats, StepOutcome, Stepper};
+use crate::error::check_len;
 use crate::{Error, Result};
 
 /// Largest number of simplified Newton iterations per attempt (`NIT` of `radau5.f`).
@@ -690,7 +691,7 @@ impl Stepper for Radau5 {
         h: f64,
     ) -> Result<StepOutcome> {
         let n = self.n;
-        check_len("x", x, n)?;
+        check_len("x", x.len(), n)?;
         check_step("h", h)?;
         if 0.1 * h <= t.abs() * f64::EPSILON {
             return Err(Error::StepSizeTooSmall { t, h });
