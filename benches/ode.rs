@@ -25,12 +25,12 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use excavator_dynamics::linalg::{complex_lu_factor_in_place, complex_lu_solve_in_place};
-use excavator_dynamics::ode::test_problems::{CoupledOscillators, VanDerPolStiff};
 use excavator_dynamics::ode::{
     integrate, AdaptiveOptions, Dopri5, Dopri5Options, FnSystem, IntegrateOptions, OdeSystem,
     Output, Radau5, Rk4, Stepper,
 };
 use excavator_dynamics::prelude::Excavator;
+use excavator_dynamics::test_models::{CoupledOscillators, VanDerPolStiff};
 use faer::c64;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};

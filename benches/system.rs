@@ -4,8 +4,7 @@
 //!
 //! Run: `cargo bench --bench system -- --warm-up-time 1 --measurement-time 3`.
 
-#[path = "../tests/system_common/mod.rs"]
-mod system_common;
+use excavator_dynamics::test_models::{excavator_system, EXCAVATOR_SYSTEM_POSE};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use faer::Mat;
@@ -15,7 +14,7 @@ const Q: [f64; 6] = [0.02, 0.01, -0.015, 0.61, -1.38, 1.05];
 const QD: [f64; 6] = [0.1, -0.2, 0.15, 0.5, -0.4, 0.8];
 
 fn bench(c: &mut Criterion) {
-    let sys = system_common::excavator_system();
+    let sys = excavator_system();
     let mut ws = sys.workspace();
     let mut m = Mat::<f64>::zeros(6, 6);
     c.benchmark_group("rigidity_matrix")
@@ -57,7 +56,7 @@ fn bench(c: &mut Criterion) {
     c.benchmark_group("static_equilibrium")
         .bench_function("excavator_all_elements", |b| {
             b.iter(|| {
-                sys.static_equilibrium(black_box(&system_common::POSE))
+                sys.static_equilibrium(black_box(&EXCAVATOR_SYSTEM_POSE))
                     .unwrap()
             })
         });

@@ -3,12 +3,12 @@
 //! factorizations), dense output, and the driver's per-step work are counted with a global
 //! allocator on a 12-state system.
 
-use excavator_dynamics::ode::test_problems::CoupledOscillators;
-use excavator_dynamics::ode::test_problems::VanDerPolStiff;
 use excavator_dynamics::ode::{
     integrate, AdaptiveOptions, Bs3, Dopri5, Dopri5Options, IntegrateOptions, Output, Radau5, Rk4,
     Stepper,
 };
+use excavator_dynamics::test_models::CoupledOscillators;
+use excavator_dynamics::test_models::VanDerPolStiff;
 
 #[path = "support/counting_allocator.rs"]
 mod counting_allocator;

@@ -3,12 +3,12 @@
 
 use core::ops::ControlFlow;
 
-use excavator_dynamics::ode::test_problems::{
-    Arenstorf, CoupledOscillators, HarmonicOscillator, QuadraticBlowUp, Riccati, VanDerPol,
-};
 use excavator_dynamics::ode::{
     integrate, integrate_with_observer, AdaptiveOptions, Dopri5, Dopri5Options, FnSystem,
     IntegrateOptions, OdeSystem, Output, Radau5, Rk4, Stepper, StopReason,
+};
+use excavator_dynamics::test_models::{
+    Arenstorf, CoupledOscillators, HarmonicOscillator, QuadraticBlowUp, Riccati, VanDerPol,
 };
 use excavator_dynamics::Error;
 

@@ -5,12 +5,12 @@
 //! `solve_ivp(method="Radau")` for the work counters (`scripts/radau_vs_scipy.py`), and the
 //! analytic Jacobians for the finite-difference one.
 
-use excavator_dynamics::ode::test_problems::{
-    Hires, ProtheroRobinson, QuadraticBlowUp, Robertson, VanDerPolStiff,
-};
 use excavator_dynamics::ode::{
     finite_difference_jacobian, integrate, AdaptiveOptions, Dopri5, FnSystem, IntegrateOptions,
     OdeSystem, Output, Radau5, Stats, Stepper,
+};
+use excavator_dynamics::test_models::{
+    Hires, ProtheroRobinson, QuadraticBlowUp, Robertson, VanDerPolStiff,
 };
 use excavator_dynamics::Error;
 

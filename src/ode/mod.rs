@@ -19,8 +19,9 @@
 //!   [`finite_difference_jacobian`], unless the system overrides it);
 //! - [`integrate`] / [`integrate_with_observer`]: output at every step, on a time grid or at the
 //!   end only, an observer that may stop the run, a blow-up bound, work [`Stats`];
-//! - [`test_problems`]: problems with known solutions (harmonic oscillator, $y' = -2ty^2$,
-//!   Arenstorf orbit, van der Pol, a 12-state excavator-scale linear system).
+//! - problems with known solutions (harmonic oscillator, $y' = -2ty^2$, Arenstorf orbit, van
+//!   der Pol, the stiff problems of the IVP Test Set, a 12-state excavator-scale linear system)
+//!   are fixtures in [`test_models`](crate::test_models).
 //!
 //! The Butcher tableaux are constants in [`tableau`] with their citations; the formulas of each
 //! method (stages, error norm, step control, initial step, dense output) are in the docs of
@@ -39,7 +40,7 @@
 //! ## Example
 //! ```
 //! use excavator_dynamics::ode::{integrate, Dopri5, Dopri5Options, IntegrateOptions, Output};
-//! use excavator_dynamics::ode::test_problems::HarmonicOscillator;
+//! use excavator_dynamics::test_models::HarmonicOscillator;
 //! let mut sys = HarmonicOscillator { omega: 2.0 };
 //! let mut stepper = Dopri5::new(2, Dopri5Options::with_tolerances(1e-9, 1e-12))?;
 //! let grid: Vec<f64> = (0..=10).map(|i| 0.1 * f64::from(i)).collect();
@@ -68,7 +69,6 @@ mod state_order;
 mod stepper;
 mod system;
 pub mod tableau;
-pub mod test_problems;
 
 pub use bs3::Bs3;
 pub use dopri5::Dopri5;

@@ -1,4 +1,4 @@
-//! Problems with known solutions or published references, shared by the tests and the benches.
+//! ODE problems with known solutions or published references.
 //!
 //! Each is a small [`OdeSystem`] with its initial state and, where one exists, its exact
 //! solution. References: Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed. (Arenstorf orbit:
@@ -8,7 +8,7 @@
 //! `hires.f`; Hairer & Wanner, *Solving ODEs II*, 2nd ed., §IV.1 and §IV.10), with their
 //! analytic Jacobians (the files' `jeval`) and reference end states (their `solut`).
 
-use super::OdeSystem;
+use crate::ode::OdeSystem;
 use crate::Result;
 
 /// The harmonic oscillator $\ddot q = -\omega^2 q$ as $x = \lbrack q, \dot q \rbrack$.

@@ -1,11 +1,5 @@
-//! Small reference chains shared by the tests, the benches and the examples (like diffsol's
-//! `test_models`): a pendulum, a double pendulum, a 6-DOF chain shaped like the excavator and a
-//! massless chain mixing every joint kind for the kinematics checks, and a planar four-bar
-//! linkage (a closed loop).
-//!
-//! All swing about the y axis in the world's x–z plane with z pointing down, so a body hanging
-//! at distance $l_c$ below its joint at angle $q$ has its mass centre at $l_c(\sin q, 0, \cos q)$
-//! and potential $-m g l_c \cos q$.
+//! The reference chains: a pendulum, a double pendulum, a 6-DOF chain shaped like the
+//! excavator, a massless chain mixing every joint kind, a planar four-bar linkage.
 
 use crate::chain::{Joint, RigidBody, SerialChain};
 use crate::error::Result;
