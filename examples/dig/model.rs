@@ -1,5 +1,5 @@
 //! The dig cycle's machine, circuit and starting state, in one place for `examples/dig_cycle.rs`,
-//! `benches/hydraulic_cycle.rs` and `tests/alloc_hydraulics.rs`: the slewing BTH-600 with its
+//! `benches/hydraulic_cycle.rs` and `tests/alloc/hydraulics.rs`: the slewing BTH-600 with its
 //! boom, arm and bucket cylinders and a hydraulic swing motor as pressure-state drives, fed by
 //! one pump with a relief valve, the earth-moving resistance at the cutting edge, the valve
 //! schedules of the 16 s cycle, and Radau5 as the run uses it.

@@ -225,7 +225,7 @@ pub struct HydraulicEquilibrium {
 /// [`replace_locked_cylinders`]); the chamber equations of [`HydraulicActuator`], the spool and
 /// flows of [`ProportionalValve`], the supply of [`Supply`].
 ///
-/// It owns its workspace: [`rhs`](OdeSystem::rhs) allocates nothing (`tests/alloc_hydraulics.rs`).
+/// It owns its workspace: [`rhs`](OdeSystem::rhs) allocates nothing (`tests/alloc/hydraulics.rs`).
 /// Its [`jacobian`](OdeSystem::jacobian) is forward differences that use the structure ($2n + m$
 /// full right-hand sides instead of $2n + 4m$: see the method; 14–23 % fewer right-hand sides
 /// in Radau5 runs of the BTH-600, docs/performance.md);

@@ -28,7 +28,7 @@
 //! [`Rk4`], [`Dopri5`] and [`Bs3`].
 //!
 //! All buffers are allocated when a stepper is constructed (`Rk4::new(dim)`, `Dopri5::new(dim, ..)`);
-//! [`Stepper::step`] and [`Stepper::interpolate_into`] allocate nothing (`tests/alloc_ode.rs`).
+//! [`Stepper::step`] and [`Stepper::interpolate_into`] allocate nothing (`tests/alloc/ode.rs`).
 //!
 //! ## State ordering
 //! A mechanical system with coordinates $q \in \mathbb{R}^n$ becomes the first-order system

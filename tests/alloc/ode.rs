@@ -10,9 +10,7 @@ use excavator_dynamics::ode::{
 use excavator_dynamics::test_models::CoupledOscillators;
 use excavator_dynamics::test_models::VanDerPolStiff;
 
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_during;
+use crate::counting_allocator::allocations_during;
 
 /// Sole test in this binary; only allocations of this thread are counted.
 #[test]

@@ -1,5 +1,4 @@
-//! Proves that the closed-loop inner loop allocates nothing: a counting global allocator (per
-//! binary, hence this file holds a single test; the count is per thread) around 1000 calls of
+//! Proves that the closed-loop inner loop allocates nothing: a counting global allocator (the count is per thread) around 1000 calls of
 //! the constrained right-hand side (projection, velocity projection, constrained accelerations),
 //! the full-state projection and accelerations, and the drift, on the four-bar with springs.
 
@@ -7,9 +6,7 @@ use excavator_dynamics::ode::OdeSystem;
 use excavator_dynamics::prelude::*;
 use excavator_dynamics::test_models::FourBar;
 
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_during as count;
+use crate::counting_allocator::allocations_during as count;
 
 #[test]
 fn constrained_inner_loop_allocates_nothing() {

@@ -1,11 +1,9 @@
 //! `Excavator::acceleration` and the ODE right-hand side allocate nothing (counting global
-//! allocator; its own test binary because a `#[global_allocator]` is per binary).
+//! allocator).
 
+use crate::counting_allocator::{allocations_during, assert_counter_works};
 use excavator_dynamics::ode::OdeSystem;
 use excavator_dynamics::prelude::*;
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::{allocations_during, assert_counter_works};
 
 #[test]
 fn acceleration_and_rhs_allocate_nothing() {

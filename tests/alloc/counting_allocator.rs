@@ -1,7 +1,7 @@
 //! The counting global allocator shared by the allocation tests.
 //!
-//! A `#[global_allocator]` is per binary, so each `tests/alloc_*.rs` includes this file with
-//! `#[path = "support/counting_allocator.rs"] mod counting_allocator;`. Only the calling thread's
+//! A `#[global_allocator]` is per binary: this one serves the allocation tests of
+//! `tests/alloc/` (one binary, one module per layer). Only the calling thread's
 //! allocations are counted: the test harness's own threads may allocate at any time (seen as
 //! sporadic counts of 4 on a loaded machine with a process-wide counter). The thread-local uses
 //! `const` initialisation, so reading it never allocates.

@@ -1,7 +1,8 @@
 //! Proves that the mechanical system's inner loop allocates nothing: a counting global allocator
-//! (per binary, hence this file holds a single test; the count is per thread) around 1000 calls of each routine, on the
+//! (the count is per thread) around 1000 calls of each routine, on the
 //! excavator-shaped system with every element kind (including a time-dependent force closure).
 
+#[path = "../system_common/mod.rs"]
 mod system_common;
 
 use excavator_dynamics::elements::PointForce;
@@ -10,9 +11,7 @@ use excavator_dynamics::spatial::Vec3;
 use faer::Mat;
 use std::sync::Arc;
 
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_during as count;
+use crate::counting_allocator::allocations_during as count;
 
 #[test]
 fn system_inner_loop_allocates_nothing() {

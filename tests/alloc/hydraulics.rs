@@ -1,6 +1,6 @@
 //! Proves that the hydraulic system's right-hand side (and its structured Jacobian) allocates
 //! nothing: a counting global
-//! allocator (per binary, hence this file holds a single test; the count is per thread) around
+//! allocator (the count is per thread) around
 //! 1000 calls on the BTH-600 with its three drives, a pump supply, entrained air, friction,
 //! leakage, open spools and a piecewise-linear and a closure command; then on the slewing
 //! BTH-600 with its swing motor and the earth-moving digging load at the cutting edge; then
@@ -12,12 +12,10 @@ use excavator_dynamics::hydraulics::*;
 use excavator_dynamics::ode::{integrate, IntegrateOptions, OdeSystem, Output, Stepper};
 use excavator_dynamics::prelude::*;
 
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-#[path = "../examples/dig/model.rs"]
+#[path = "../../examples/dig/model.rs"]
 #[allow(dead_code)]
 mod dig;
-use counting_allocator::allocations_during as count;
+use crate::counting_allocator::allocations_during as count;
 
 #[test]
 fn hydraulic_rhs_allocates_nothing() {

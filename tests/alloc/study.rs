@@ -1,8 +1,8 @@
 //! Proves that a pose map's per-item work allocates nothing beyond the row it returns: the
 //! allocation-free static equilibrium, moving a model to a pose, the in-place modal analyses
 //! and resonance report, and (through the public sweep) exactly the row's own buffers per item.
-//! A counting global allocator (per binary, hence this file holds a single test; the count is
-//! per thread, and a sweep on one thread runs on the calling thread).
+//! A counting global allocator (the count is per thread, and a sweep on one thread runs on the
+//! calling thread).
 
 use excavator_dynamics::modal::{
     DampedEigen, DampedModalAnalysis, GeneralizedEigen, ModalAnalysis,
@@ -11,9 +11,7 @@ use excavator_dynamics::prelude::*;
 use excavator_dynamics::study::{linspace, pose_map, Analyses, PoseGrid, SweepOptions};
 use excavator_dynamics::vibration::{ResonanceReport, Weighting};
 
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_during as count;
+use crate::counting_allocator::allocations_during as count;
 
 /// `n` boom angles × 2 arm angles around the paper's pose (where every equilibrium is
 /// found), at its bucket angle and slew.

@@ -1,12 +1,9 @@
-//! The preallocated eigen-solvers allocate nothing per call (a counting global allocator; in its
-//! own test binary because a `#[global_allocator]` is per binary; only this thread is counted).
+//! The preallocated eigen-solvers allocate nothing per call (a counting global allocator; only this thread is counted).
 
+use crate::counting_allocator::{allocations_during, assert_counter_works};
 use excavator_dynamics::modal::{DampedEigen, DampedMethod, GeneralizedEigen};
 use excavator_dynamics::reference;
 use faer::Mat;
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::{allocations_during, assert_counter_works};
 
 fn count<F: FnMut()>(f: F) -> usize {
     allocations_during(f)

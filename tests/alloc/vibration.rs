@@ -4,9 +4,7 @@
 use excavator_dynamics::vibration::*;
 use std::hint::black_box;
 
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_during;
+use crate::counting_allocator::allocations_during;
 
 #[test]
 fn filtering_and_metrics_allocate_nothing() {

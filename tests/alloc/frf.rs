@@ -1,14 +1,12 @@
 //! The FRF evaluation and the seat-motion routines allocate nothing per call (the shared
-//! per-thread counting global allocator, in its own test binary).
+//! per-thread counting global allocator).
 
+use crate::counting_allocator::allocations_during as count;
 use excavator_dynamics::kinematics::point_motion;
 use excavator_dynamics::modal::ResponseQuantity;
 use excavator_dynamics::prelude::*;
 use excavator_dynamics::spatial::Vec3;
 use faer::c64;
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_during as count;
 
 /// One test function only: the counter is global, and parallel tests would pollute it.
 #[test]

@@ -1,18 +1,15 @@
-//! Proves that the inner-loop algorithms allocate nothing: a counting global allocator (per
-//! binary, hence this file holds a single test) around 1000 calls of each.
+//! Proves that the inner-loop algorithms allocate nothing: a counting global allocator (the count is per thread) around 1000 calls of each.
 
 use excavator_dynamics::dynamics::ForwardMethod;
 use excavator_dynamics::prelude::*;
 use excavator_dynamics::spatial::{rot_x, Transform, Vec3};
 use excavator_dynamics::{dynamics, kinematics, test_models, Workspace};
 
-#[path = "support/uncached.rs"]
+#[path = "../support/uncached.rs"]
 mod uncached;
 use uncached::Uncached;
 
-#[path = "support/counting_allocator.rs"]
-mod counting_allocator;
-use counting_allocator::allocations_during as count;
+use crate::counting_allocator::allocations_during as count;
 
 #[test]
 fn inner_loop_allocates_nothing() {
