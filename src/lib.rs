@@ -75,7 +75,8 @@
 //!   `examples/uncertainty.rs`, and the Python bindings in `python/`.
 //! - *Visualize or cross-check in other tools*: [`urdf`] writes any chain as URDF.
 //!
-//! The derivation is in `docs/model.md`, the validation record in `docs/validation.md`.
+//! The derivation is in `docs/model.md`, the validation record in `docs/validation.md`, the
+//! layers and the path of $q$ from a model to its eigenvalues in `docs/architecture.md`.
 //!
 //! ## Module map
 //! - [`spatial`]: vectors, rotations, rigid transforms (generic over `num_traits::Float`).
