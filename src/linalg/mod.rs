@@ -1,8 +1,10 @@
 //! Small dense kernels on caller-owned flat storage, for the allocation-free inner loop.
 //!
-//! The matrices here are tiny (the excavator has six coordinates), so hand-written loops on a
-//! column-major `&mut [f64]` beat a general-purpose library call: no allocation, no dispatch, no
-//! blocking overhead. faer serves the `n × n` API and the eigen-solvers elsewhere.
+//! The matrices here are tiny (the excavator has six coordinates). The crate's rule is faer
+//! unless a hand-written kernel on a hot path is at least 2× faster at the same accuracy;
+//! `benches/linalg.rs` measures each kernel here against faer's in-place routines, and
+//! docs/performance.md records the numbers and the decisions (the complex LU keeps the
+//! constraint projection, 2.2–2.5× faster at r ≤ 3; the Cholesky kernel, 1.5×, is due to go).
 
 mod cholesky;
 mod complex_lu;

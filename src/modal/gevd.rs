@@ -10,7 +10,9 @@
 //! $C$ is diagonalized by faer's self-adjoint eigendecomposition (Householder
 //! tridiagonalization and implicit QR) on the workspace's preallocated scratch. The Cholesky
 //! factor, the reduction and the back substitution are hand-written loops on the workspace's
-//! buffers (faer's low-level Cholesky and triangular kernels cost about 3× more at n = 6).
+//! buffers; re-measured for issue 17 they are only 1.05× faster than faer's low-level Cholesky
+//! and triangular solves at n = 6 (`benches/linalg.rs`), below the rule's 2×, so they are due
+//! to be replaced by faer (docs/performance.md).
 //! The crate's rule is faer unless a hand-written kernel is at least 2× faster on a hot path;
 //! a hand-written Householder + QL solver gained 1.9× at n = 6 (docs/performance.md), so the
 //! eigendecomposition is faer's.
