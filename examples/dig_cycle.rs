@@ -10,11 +10,12 @@
 //!
 //! Writes `DIR/dig_cycle.csv` (default `DIR = target/dig_cycle`), one row per sample (the rate of ISO 2631-1's weighting filters): time,
 //! the seven coordinates, the four drives' strokes (pin distance from fully retracted, m; the
-//! motor's: its angle), chamber pressures, forces and valve flows `_QA`, `_QB` (m³/s into the
-//! chamber), the pump pressure and its delivered power $p_S Q_{pump}$, the digging force and
+//! motor's: its angle), chamber pressures, forces, valve flows `_QA`, `_QB` (m³/s into the
+//! chamber) and cross-port relief flow `_QX` (m³/s from A to B; the swing motor's), the pump pressure and its delivered power $p_S Q_{pump}$, the digging force and
 //! power, the seat's acceleration in the platform axes; and two plots,
 //! `DIR/pressures.svg` (the boom cylinder's piston-side pressure) and `DIR/seat_z.svg` (the
-//! seat's vertical acceleration). Prints the run's work and wall time, the seat's ISO 2631-1
+//! seat's vertical acceleration). Prints the run's work and wall time, the swing motor's
+//! largest port pressure difference and the energy through its relief valves, the seat's ISO 2631-1
 //! weighted r.m.s. and VDV per axis with the A(8) and daily VDV of an 8-hour shift of such
 //! cycles, and the frozen-state natural frequencies at a few instants. `--quick` runs the first
 //! 1.5 s (the start of the dig) only: the CI form (`cargo test --example dig_cycle`).
@@ -142,12 +143,13 @@ fn run(cli: &Cli) -> Result<()> {
     for name in &names {
         write!(
             csv,
-            ",{name}_stroke,{name}_pA,{name}_pB,{name}_force,{name}_QA,{name}_QB"
+            ",{name}_stroke,{name}_pA,{name}_pB,{name}_force,{name}_QA,{name}_QB,{name}_QX"
         )
         .ok();
     }
     csv.push_str(",pump_pressure,pump_power,dig_force,dig_power,seat_ax,seat_ay,seat_az\n");
     let mut p_boom = Vec::with_capacity(samples + 1);
+    let (mut swing_dp_max, mut relief_work) = (0.0_f64, 0.0);
     for (k, &t) in grid.iter().enumerate() {
         let x = sol.state(k).expect("on the grid");
         sys.rhs(t, x, &mut dx)?;
@@ -184,7 +186,13 @@ fn run(cli: &Cli) -> Result<()> {
             let ip = sys.pressure_index(i);
             let f = act.pressure_force([x[ip], x[ip + 1]]);
             let [qa, qb] = sys.valve_flows(i, x)?;
-            write!(csv, ",{stroke},{},{},{f},{qa},{qb}", x[ip], x[ip + 1]).ok();
+            let (pa, pb) = (x[ip], x[ip + 1]);
+            let qx = act.internal_flow(pa, pb) - act.leakage() * (pa - pb);
+            if act.coordinate().is_some() {
+                swing_dp_max = swing_dp_max.max((pa - pb).abs());
+                relief_work += qx * (pa - pb) / sample_hz();
+            }
+            write!(csv, ",{stroke},{pa},{pb},{f},{qa},{qb},{qx}").ok();
         }
         let ps = x[sys.supply_index().expect("pump")];
         let load = sys.last_point_load(0);
@@ -206,6 +214,12 @@ fn run(cli: &Cli) -> Result<()> {
             seat_acc[2][k] = a.z;
         }
     }
+    println!(
+        "swing motor: largest port pressure difference {:.0} bar (cross-port relief at {:.0} bar), {:.1} kJ through its relief valves",
+        swing_dp_max / 1e5,
+        model::SWING_RELIEF.cracking_pressure / 1e5,
+        relief_work / 1e3
+    );
     let last = sol.final_state();
     println!(
         "slew turned {:.1}°, boom {:+.1}°, arm {:+.1}°, bucket {:+.1}°",

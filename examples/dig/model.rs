@@ -78,9 +78,27 @@ pub fn schedules() -> Result<[Schedule; 4]> {
     ])
 }
 
+/// The swing motor's cross-port relief valves ("swing relief"): 280 bar, above the pump's
+/// 250 bar relief so that they limit the braking (the plugged outlet) and not the drive, in
+/// the 25–30 MPa range of excavator swing circuits (docs/model.md §3b); a gain of
+/// 1e-9 m³/(s·Pa) passes the motor's flow at the swing's top speed (about 6·10⁻⁴ m³/s) 6 bar
+/// above the setting; rounded over 5 bar.
+pub const SWING_RELIEF: ReliefValve = ReliefValve {
+    cracking_pressure: 280e5,
+    gain: 1e-9,
+    width: 5e5,
+};
+
 /// The swing motor: 5 L per platform revolution (a small motor through its slewing gear),
-/// 1 L of oil in each chamber with its line, viscous losses 2 kN·m·s/rad.
+/// 1 L of oil in each chamber with its line, viscous losses 2 kN·m·s/rad, the cross-port
+/// relief valves [`SWING_RELIEF`].
 pub fn swing_motor() -> Result<HydraulicActuator> {
+    swing_motor_without_relief()?.with_port_relief(SWING_RELIEF)
+}
+
+/// [`swing_motor`] without its relief valves (the braking pressure then climbs to about
+/// 550 bar: `tests/hydraulics/slewing.rs`).
+pub fn swing_motor_without_relief() -> Result<HydraulicActuator> {
     HydraulicActuator::motor("swing_motor", SLEW, 5e-3, [1e-3, 1e-3])?
         .with_friction(Friction::viscous(2e3))
 }
@@ -112,10 +130,14 @@ impl DigCycle {
     /// Builds the cycle (the soil surface 5 cm below the cutting edge at rest: the dig starts
     /// in the ground).
     pub fn new() -> Result<Self> {
+        Self::with_swing_motor(swing_motor()?)
+    }
+
+    /// The cycle with the swing motor `motor` (e.g. [`swing_motor_without_relief`]).
+    pub fn with_swing_motor(motor: HydraulicActuator) -> Result<Self> {
         let ex = Excavator::bth600();
         let beta = ex.params().oil_bulk_modulus;
         let free = ex.slewing_system()?;
-        let motor = swing_motor()?;
         let mut locked = free.clone();
         locked.add_element(motor.locked_joint_spring(beta, ex.pose().slew)?)?;
         let (frame, mut actuators) = replace_locked_cylinders(&free)?;

@@ -1,6 +1,7 @@
 //! [`HydraulicActuator`]: a double-acting cylinder between two pins with its chamber pressures
 //! as states, its friction and its end-stops.
 
+use super::ReliefValve;
 use crate::chain::MultibodyChain;
 use crate::elements::measure::{coordinate, Measured, Need};
 use crate::elements::mount::CylinderMount;
@@ -140,10 +141,12 @@ enum Mount {
 ///
 /// $$ \dot p_A = \frac{\beta_e(p_A)}{V_A}\bigl(Q_A - A_A \dot l - Q_L\bigr),\qquad
 ///    \dot p_B = \frac{\beta_e(p_B)}{V_B}\bigl(Q_B + A_B \dot l + Q_L\bigr),\qquad
-///    Q_L = C_L (p_A - p_B), $$
+///    Q_L = C_L (p_A - p_B) + Q_X, $$
 ///
 /// with the valve's flows $Q_A$, $Q_B$ into the chambers, the internal (cross-piston) leakage
-/// coefficient $C_L$, $\beta_e$ and the cavitation guard of [`Fluid`](super::Fluid).
+/// coefficient $C_L$, the flow $Q_X$ of the cross-port relief valves if it has them
+/// ([`with_port_relief`](Self::with_port_relief)), $\beta_e$ and the cavitation guard of
+/// [`Fluid`](super::Fluid).
 ///
 /// **Force on the pins** (positive: extending),
 /// $F = p_A A_A - p_B A_B - F_f(\dot l) + F_{stop}$, the generalized force $F\,\nabla l$ (the
@@ -156,6 +159,7 @@ pub struct HydraulicActuator {
     dead: [f64; 2],
     mount: Mount,
     leakage: f64,
+    port_relief: Option<ReliefValve>,
     friction: Friction,
     end_stop: EndStop,
 }
@@ -359,6 +363,7 @@ impl HydraulicActuator {
             dead,
             mount: Mount::Cylinder(CylinderMount::Pins(a, b)),
             leakage: 0.0,
+            port_relief: None,
             friction: Friction::default(),
             end_stop: EndStop::default(),
         })
@@ -372,6 +377,68 @@ impl HydraulicActuator {
         check_non_negative(format_args!("{}.leakage", self.name), coefficient)?;
         self.leakage = coefficient;
         Ok(self)
+    }
+
+    /// The same actuator with a pair of cross-port relief valves of characteristic `relief`
+    /// between its chambers (a swing motor's "swing relief" or "shock" valves; a cylinder's
+    /// port relief): each opens when its chamber's pressure exceeds the other's by the cracking
+    /// pressure $p_c$ and returns the oil to the other chamber, the low-pressure side
+    /// (Caterpillar, *312F and 313F Excavator Systems Operation*, "Relief Valve (Swing)";
+    /// Hyundai, *R35Z-7 Service Manual*, §2 swing device, "Relief valve": "installed in the
+    /// main port A and B lines … the relief valve return oil to the counterpart main low
+    /// pressure line"). With $\Delta p = p_A - p_B$ the flow from A to B is
+    ///
+    /// $$ Q_X = Q_r(\Delta p) - Q_r(-\Delta p) $$
+    ///
+    /// ([`ReliefValve::flow`]: smooth, so the Jacobian stays finite), added to the internal
+    /// leakage $Q_L$ in the chamber equations; its power $Q_X \Delta p \ge 0$ is a loss. No
+    /// anti-cavitation (make-up) check valves: the cavitation guard of the
+    /// [`Fluid`](super::Fluid) holds the low side.
+    ///
+    /// ```
+    /// use excavator_dynamics::excavator::SLEW;
+    /// use excavator_dynamics::hydraulics::{HydraulicActuator, ReliefValve};
+    /// let relief = ReliefValve { cracking_pressure: 280e5, gain: 1e-9, width: 5e5 };
+    /// let m = HydraulicActuator::motor("swing_motor", SLEW, 5e-3, [1e-3, 1e-3])?
+    ///     .with_port_relief(relief)?;
+    /// assert_eq!(m.port_relief(), Some(relief));
+    /// assert_eq!(m.internal_flow(200e5, 1e5), 0.0); // below the setting: shut
+    /// assert!(m.internal_flow(300e5, 1e5) > 0.0); // A relieves into B
+    /// assert_eq!(m.internal_flow(1e5, 300e5), -m.internal_flow(300e5, 1e5));
+    /// # Ok::<(), excavator_dynamics::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `<name>.port_relief.<field>`.
+    pub fn with_port_relief(mut self, relief: ReliefValve) -> Result<Self> {
+        relief.validate(&format!("{}.port_relief", self.name))?;
+        self.port_relief = Some(relief);
+        Ok(self)
+    }
+
+    /// The cross-port relief valves, if any ([`with_port_relief`](Self::with_port_relief)).
+    pub fn port_relief(&self) -> Option<ReliefValve> {
+        self.port_relief
+    }
+
+    /// The flow from chamber A to chamber B inside the actuator at the chamber pressures
+    /// `pa`, `pb` (m³/s): the leakage $C_L(p_A - p_B)$ plus the cross-port relief flow $Q_X$.
+    pub fn internal_flow(&self, pa: f64, pb: f64) -> f64 {
+        self.internal_flow_and_slope(pa, pb).0
+    }
+
+    /// [`internal_flow`](Self::internal_flow) and its slope in $p_A - p_B$.
+    #[inline]
+    pub(crate) fn internal_flow_and_slope(&self, pa: f64, pb: f64) -> (f64, f64) {
+        let dp = pa - pb;
+        let (mut q, mut dq) = (self.leakage * dp, self.leakage);
+        if let Some(r) = &self.port_relief {
+            let (qa, da) = r.flow(dp);
+            let (qb, db) = r.flow(-dp);
+            q += qa - qb;
+            dq += da + db;
+        }
+        (q, dq)
     }
 
     /// The same actuator with the seal friction `friction`.

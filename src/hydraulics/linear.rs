@@ -122,8 +122,8 @@ impl<C: MultibodyChain> HydraulicSystem<'_, C> {
             let fl = d.valve.flows(xv, ps, pt, pa, pb, fluid.density);
             let [va, vb] = a.chamber_volumes(lengths[i]);
             let [aa, ab] = a.areas();
-            let cl = a.leakage();
-            let leak = cl * (pa - pb);
+            // The internal flow A → B (leakage and cross-port relief) and its slope.
+            let (leak, cl) = a.internal_flow_and_slope(pa, pb);
             // (row, pressure, volume, net inflow r, dV/dl, area sign of ṡ, own dQ/dp, dQ/dx, dQ/dps)
             let rows = [
                 (

@@ -61,7 +61,7 @@ mod valve;
 pub use actuator::{EndStop, Friction, HydraulicActuator};
 pub use command::{Command, Schedule};
 pub use fluid::{Fluid, ATMOSPHERIC_PRESSURE, MINERAL_OIL_DENSITY};
-pub use supply::{PumpSupply, Supply};
+pub use supply::{PumpSupply, ReliefValve, Supply};
 pub use system::{
     replace_locked_cylinders, Drive, HydraulicCircuit, HydraulicEquilibrium, HydraulicSystem,
 };

@@ -15,6 +15,51 @@ pub(crate) fn smooth_positive_part(x: f64, w: f64) -> (f64, f64) {
     }
 }
 
+/// A pressure relief valve's smooth characteristic: the flow through it at the pressure
+/// (or pressure difference) $p$ across it,
+///
+/// $$ Q_r(p) = K_r\,\operatorname{ramp}_w(p - p_c), $$
+///
+/// closed below the cracking pressure $p_c$, linear above it with the gain $K_r$ (the usual
+/// pressure-override characteristic of a direct-acting relief valve; Merritt, *Hydraulic
+/// Control Systems*, Wiley 1967), rounded over the width $w$
+/// ($\operatorname{ramp}_w(x) = x^2/(2w)$ on $[0, w]$, $x - w/2$ above) so that the flow is
+/// continuously differentiable and the Jacobian stays finite. The pump's relief
+/// ([`PumpSupply`]) and an actuator's cross-port relief valves
+/// ([`HydraulicActuator::with_port_relief`](super::HydraulicActuator::with_port_relief)) use it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReliefValve {
+    /// Cracking pressure $p_c$, Pa.
+    pub cracking_pressure: f64,
+    /// Gain $K_r$, m³/(s·Pa).
+    pub gain: f64,
+    /// Rounding width $w$, Pa.
+    pub width: f64,
+}
+
+impl ReliefValve {
+    /// The flow $Q_r(p)$ and its slope $dQ_r/dp$.
+    #[inline]
+    pub fn flow(&self, p: f64) -> (f64, f64) {
+        let (r, dr) = smooth_positive_part(p - self.cracking_pressure, self.width);
+        (self.gain * r, self.gain * dr)
+    }
+
+    /// Checks the parameters; `name` prefixes the messages.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `<name>.<field>` for
+    /// a non-positive or non-finite value.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        check_positive(
+            format_args!("{name}.cracking_pressure"),
+            self.cracking_pressure,
+        )?;
+        check_positive(format_args!("{name}.gain"), self.gain)?;
+        check_positive(format_args!("{name}.width"), self.width)
+    }
+}
+
 /// A fixed-displacement pump with a relief valve, feeding a supply line of volume $V_s$ whose
 /// pressure $p_S$ is a state:
 ///
@@ -23,8 +68,8 @@ pub(crate) fn smooth_positive_part(x: f64, w: f64) -> (f64, f64) {
 ///
 /// with the pump's flow $Q_p$ (displacement × speed, volumetric losses neglected), the relief
 /// valve's linear pressure–flow characteristic above its cracking pressure $p_r$ (gain $K_r$),
-/// rounded over the width $w$ (`smooth_positive_part`: $\operatorname{ramp}_w(x) = x^2/(2w)$ on
-/// $[0, w]$), and the valves' supply flows $Q_{S,i}$.
+/// rounded over the width $w$ ([`ReliefValve`], [`relief`](Self::relief)), and the valves'
+/// supply flows $Q_{S,i}$.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PumpSupply {
     /// Pump flow $Q_p$, m³/s.
@@ -40,10 +85,18 @@ pub struct PumpSupply {
 }
 
 impl PumpSupply {
+    /// The relief valve: [`ReliefValve`] of this pump's cracking pressure, gain and width.
+    pub fn relief(&self) -> ReliefValve {
+        ReliefValve {
+            cracking_pressure: self.relief_pressure,
+            gain: self.relief_gain,
+            width: self.relief_width,
+        }
+    }
+
     /// The relief flow $Q_r(p)$ and its slope.
     pub(crate) fn relief_flow(&self, p: f64) -> (f64, f64) {
-        let (r, dr) = smooth_positive_part(p - self.relief_pressure, self.relief_width);
-        (self.relief_gain * r, self.relief_gain * dr)
+        self.relief().flow(p)
     }
 
     /// The supply pressure at which the relief valve passes the whole pump flow (closed valves).

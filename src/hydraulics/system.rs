@@ -3,10 +3,13 @@
 
 use super::{Command, Fluid, HydraulicActuator, ProportionalValve, Supply, ATMOSPHERIC_PRESSURE};
 use crate::chain::MultibodyChain;
+use crate::dynamics::ForwardMethod;
 use crate::elements::measure::Need;
 use crate::elements::{Element, PointLoad, PointLoadState};
 use crate::error::{check_finite_slice, check_positive, Error, Result};
 use crate::kinematics::forward_kinematics;
+use crate::linalg::ltdl_solve_in_place;
+use crate::linalg::topology::with_parents;
 use crate::ode::{check_jacobian_args, difference_column, increment, OdeSystem};
 use crate::system::{MechanicalSystem, SystemWorkspace};
 use crate::workspace::Workspace;
@@ -226,9 +229,9 @@ pub struct HydraulicEquilibrium {
 /// flows of [`ProportionalValve`], the supply of [`Supply`].
 ///
 /// It owns its workspace: [`rhs`](OdeSystem::rhs) allocates nothing (`tests/alloc_hydraulics.rs`).
-/// Its [`jacobian`](OdeSystem::jacobian) is forward differences that use the structure ($2n + m$
-/// full right-hand sides instead of $2n + 4m$: see the method; 14–23 % fewer right-hand sides
-/// in Radau5 runs of the BTH-600, docs/performance.md);
+/// Its [`jacobian`](OdeSystem::jacobian) is forward differences that use the structure, exact
+/// where the equations are linear ($2n$ full right-hand sides instead of $2n + 4m$: see the
+/// method; docs/performance.md);
 /// [`linearize_static`](Self::linearize_static) gives the exact state matrix at a static
 /// equilibrium.
 #[derive(Debug, Clone)]
@@ -622,14 +625,24 @@ impl<C: MultibodyChain> OdeSystem for HydraulicSystem<'_, C> {
     }
 
     /// A Jacobian that uses the structure of the equations: forward differences with the
-    /// increments of [`finite_difference_jacobian`](crate::ode::finite_difference_jacobian), but
-    /// full right-hand sides only for the columns of $q$, $\dot q$ and $p_{A,i}$. The forces are
-    /// linear in the pressures and independent of the spools and the supply pressure, so the
-    /// mechanical rows of a $p_{B,i}$ column are those of $p_{A,i}$ times $-A_B/A_A$, and those of
-    /// the spool and supply columns are zero; their hydraulic rows come from differences of the
-    /// hydraulic rates alone (the pin kinematics do not change). It returns the $2n + m$ full
-    /// right-hand side evaluations it made (the hydraulic-only evaluations cost a few per cent of
-    /// one and are not counted); the default would make $2n + 4m\,[+1]$.
+    /// increments of [`finite_difference_jacobian`](crate::ode::finite_difference_jacobian) for
+    /// the columns of $q$ and $\dot q$ (full right-hand sides), the rest exact or from the
+    /// hydraulic rates alone.
+    ///
+    /// - **$p_{A,i}$ columns, mechanical rows: exact.** The force is linear in the pressure, so
+    ///   $\partial\ddot q/\partial p_{A,i} = A(q)^{-1} A_{A,i} \nabla l_i$: the inertia matrix's
+    ///   $L^\mathsf{T} D L$ factor left in the workspace by the last $\dot q$ column (same $q$)
+    ///   and each actuator's gradient at $q$ (one measure per actuator, no forward dynamics).
+    ///   The $p_{B,i}$ columns' are those times $-A_{B,i}/A_{A,i}$; the spool and supply
+    ///   columns' are zero (the forces do not depend on them).
+    /// - **Hydraulic rows** of every column but $q$, $\dot q$: differences of the hydraulic rates
+    ///   alone, at the pin kinematics of $x$ (the pin kinematics do not change).
+    ///
+    /// It returns the $2n$ full right-hand side evaluations it made (the hydraulic-only
+    /// evaluations and the measures cost a few per cent of one and are not counted); the default
+    /// would make $2n + 4m\,[+1]$. A system whose forward dynamics does not keep the factor
+    /// (the articulated-body method, above [`ForwardMethod::CRBA_MAX_DOF`](crate::dynamics::ForwardMethod::CRBA_MAX_DOF)
+    /// coordinates) takes a full right-hand side for each $p_{A,i}$ column instead: $2n + m$.
     fn jacobian(
         &mut self,
         t: f64,
@@ -644,19 +657,59 @@ impl<C: MultibodyChain> OdeSystem for HydraulicSystem<'_, C> {
         check_jacobian_args(dim, x, f_x, jac, scratch)?;
         let (xp, fp) = scratch.split_at_mut(dim);
         xp.copy_from_slice(x);
-        // Full columns: q, q̇, then the piston-side pressures (after which `kin` is that of x).
-        let full = (0..2 * n).chain((0..m).map(|i| 2 * n + 2 * i));
+        // Full columns: q, then q̇ (after which the workspace holds A(q) factored at q of x).
         let mut evaluations = 0;
-        for j in full {
+        for j in 0..2 * n {
             difference_column(self, t, xp, fp, f_x, j, &mut jac[j * dim..(j + 1) * dim])?;
             evaluations += 1;
+        }
+        let factored = n > 0 && self.ws.dynamics.forward == ForwardMethod::CompositeRigidBody;
+        if !factored {
+            for i in 0..m {
+                let j = 2 * n + 2 * i;
+                difference_column(self, t, xp, fp, f_x, j, &mut jac[j * dim..(j + 1) * dim])?;
+                evaluations += 1;
+            }
+        }
+        // The pin kinematics of x and, with the factor, the exact mechanical rows of p_A.
+        let (q, qd) = x[..2 * n].split_at(n);
+        let HydraulicSystem {
+            mech,
+            circuit,
+            ws,
+            kin,
+            ..
+        } = self;
+        for (i, d) in circuit.drives.iter().enumerate() {
+            let a = &d.actuator;
+            let meas = a.measure(
+                mech.chain(),
+                &ws.dynamics,
+                q,
+                &mut ws.elements,
+                Need::Rate(qd),
+            )?;
+            kin[i] = [meas.value, meas.rate];
+            if factored {
+                let aa = a.areas()[0];
+                let b = &mut fp[..n];
+                b.fill(0.0);
+                for k in ws.elements.coords.clone() {
+                    b[k] = aa * ws.elements.grad[k];
+                }
+                solve_factored(&ws.dynamics, b);
+                let col = &mut jac[(2 * n + 2 * i) * dim..(2 * n + 2 * i + 1) * dim];
+                col[..n].fill(0.0);
+                col[n..2 * n].copy_from_slice(b);
+            }
         }
         let ps = self.supply_pressure(x);
         let HydraulicSystem { circuit, kin, .. } = self;
         for j in 2 * n..dim {
             let k = j - 2 * n;
-            if k < 2 * m && k % 2 == 0 {
-                continue; // p_A: done above
+            let is_pa = k < 2 * m && k % 2 == 0;
+            if is_pa && !factored {
+                continue; // a full column, above
             }
             let xj = x[j];
             xp[j] = xj + increment(xj);
@@ -672,6 +725,9 @@ impl<C: MultibodyChain> OdeSystem for HydraulicSystem<'_, C> {
             let col = &mut jac[j * dim..(j + 1) * dim];
             for r in 2 * n..dim {
                 col[r] = (fp[r] - f_x[r]) / delta;
+            }
+            if is_pa {
+                continue; // mechanical rows: exact, above
             }
             col[..n].fill(0.0);
             if k < 2 * m {
@@ -695,6 +751,14 @@ impl<C: MultibodyChain> OdeSystem for HydraulicSystem<'_, C> {
     fn second_order_states(&self) -> usize {
         self.mech.dof()
     }
+}
+
+/// Overwrites `b` with $A(q)^{-1} b$, the inertia matrix's $L^\mathsf{T} D L$ factor being in
+/// `ws` (the composite-rigid-body forward dynamics leaves it there).
+fn solve_factored(ws: &Workspace, b: &mut [f64]) {
+    with_parents!(ws.kernel, &ws.parents, |p| {
+        ltdl_solve_in_place(p, &ws.factor, b);
+    });
 }
 
 /// The hydraulic rates (pressures, spools, supply) into `dh` from the hydraulic states, the
@@ -726,7 +790,7 @@ fn hydraulic_rates(
         let (xv, vv) = (hydraulic[2 * m + 2 * i], hydraulic[2 * m + 2 * i + 1]);
         let fl = d.valve.flows(xv, ps, pt, pa, pb, fluid.density);
         let [aa, ab] = a.areas();
-        let leak = a.leakage() * (pa - pb);
+        let leak = a.internal_flow_and_slope(pa, pb).0;
         dh[2 * i] = fluid.pressure_rate(pa, va, fl.q_a - aa * ld - leak);
         dh[2 * i + 1] = fluid.pressure_rate(pb, vb, fl.q_b + ab * ld + leak);
         dh[2 * m + 2 * i] = vv;

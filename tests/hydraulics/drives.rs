@@ -298,7 +298,7 @@ fn static_linearization_matches_finite_differences() {
             finite_difference_jacobian(&mut sys, 0.0, &x, &f0, &mut jf, &mut scratch).unwrap();
         let structured = sys.jacobian(0.0, &x, &f0, &mut js, &mut scratch).unwrap();
         assert_eq!(plain, dim);
-        assert_eq!(structured, 12 + 3);
+        assert_eq!(structured, 12);
         let mut worst_s = 0.0_f64;
         for r in 0..dim {
             let row_max = (0..dim).fold(0.0_f64, |m, c| m.max((j[(r, c)] * scale(c)).abs()));

@@ -34,10 +34,30 @@ const G: f64 = 9.80665;
 const MASS: f64 = 250.0;
 
 /// The power terms integrated next to the system, in this order.
-const TERMS: [&str; 10] = [
-    "supply", "relief", "valve", "leakage", "friction", "oil", "tank", "dampers", "digging",
+const TERMS: [&str; 11] = [
+    "supply",
+    "relief",
+    "valve",
+    "leakage",
+    "friction",
+    "oil",
+    "tank",
+    "dampers",
+    "digging",
     "external",
+    "port relief",
 ];
+
+/// The rounded ramp of `ReliefValve`'s docs: $x^2/(2w)$ on $[0, w]$, $x - w/2$ above.
+fn ramp(y: f64, w: f64) -> f64 {
+    if y <= 0.0 {
+        0.0
+    } else if y < w {
+        y * y / (2.0 * w)
+    } else {
+        y - 0.5 * w
+    }
+}
 
 /// A hydraulic system plus the quadrature states of [`TERMS`].
 struct WithEnergy<'a, C: MultibodyChain> {
@@ -58,7 +78,7 @@ fn friction_force(f: &Friction, v: f64) -> f64 {
 
 impl<C: MultibodyChain> WithEnergy<'_, C> {
     /// The power terms at (t, x), after `sys.rhs` at the same point.
-    fn powers(&self, t: f64, x: &[f64]) -> Result<[f64; 10]> {
+    fn powers(&self, t: f64, x: &[f64]) -> Result<[f64; 11]> {
         let sys = &self.sys;
         let mech = sys.mechanical();
         let n = mech.dof();
@@ -71,7 +91,7 @@ impl<C: MultibodyChain> WithEnergy<'_, C> {
                 Supply::Pump(_) => unreachable!("a pump has a state"),
             },
         };
-        let mut p = [0.0; 10];
+        let mut p = [0.0; 11];
         let mut supply_flow = 0.0;
         for (i, d) in circuit.drives().iter().enumerate() {
             let a = &d.actuator;
@@ -89,26 +109,26 @@ impl<C: MultibodyChain> WithEnergy<'_, C> {
             supply_flow += q_supply;
             let [aa, ab] = a.areas();
             let leak = a.leakage() * (pa - pb);
+            // The cross-port relief valves of `with_port_relief`'s docs: A → B when
+            // p_A − p_B exceeds the setting, B → A the other way.
+            let qx = a.port_relief().map_or(0.0, |r| {
+                let dp = pa - pb;
+                r.gain
+                    * (ramp(dp - r.cracking_pressure, r.width)
+                        - ramp(-dp - r.cracking_pressure, r.width))
+            });
             p[2] += loss;
             p[3] += leak * (pa - pb);
             p[4] += friction_force(&a.friction(), ld) * ld;
-            p[5] += pa * (qa - aa * ld - leak) + pb * (qb + ab * ld + leak);
+            p[5] += pa * (qa - aa * ld - leak - qx) + pb * (qb + ab * ld + leak + qx);
+            p[10] += qx * (pa - pb);
             p[6] += pt * q_tank;
         }
         match circuit.supply() {
             Supply::ConstantPressure(_) => p[0] = ps * supply_flow,
             Supply::Pump(s) => {
                 // The relief characteristic of `PumpSupply`'s docs: K_r ramp_w(p_S − p_r).
-                let y = ps - s.relief_pressure;
-                let w = s.relief_width;
-                let ramp = if y <= 0.0 {
-                    0.0
-                } else if y < w {
-                    y * y / (2.0 * w)
-                } else {
-                    y - 0.5 * w
-                };
-                let qr = s.relief_gain * ramp;
+                let qr = s.relief_gain * ramp(ps - s.relief_pressure, s.relief_width);
                 p[0] = ps * s.flow;
                 p[1] = (ps - pt) * qr;
                 p[5] += ps * (s.flow - qr - supply_flow);
@@ -131,7 +151,7 @@ impl<C: MultibodyChain> WithEnergy<'_, C> {
     }
 
     /// Supply work, and the balance's other side, from a run's first and last states.
-    fn balance(&self, x0: &[f64], xf: &[f64]) -> Result<(f64, f64, [f64; 10])> {
+    fn balance(&self, x0: &[f64], xf: &[f64]) -> Result<(f64, f64, [f64; 11])> {
         let mech = self.sys.mechanical();
         let (n, m) = (mech.dof(), self.sys.dim());
         let mut ws = Workspace::new(mech.chain());
@@ -142,9 +162,9 @@ impl<C: MultibodyChain> WithEnergy<'_, C> {
             )
         };
         let delta = mech_energy(xf)? - mech_energy(x0)?;
-        let mut w = [0.0; 10];
-        w.copy_from_slice(&xf[m..m + 10]);
-        let other = delta + w[1..9].iter().sum::<f64>() - w[9];
+        let mut w = [0.0; 11];
+        w.copy_from_slice(&xf[m..m + 11]);
+        let other = delta + w[1..9].iter().sum::<f64>() - w[9] + w[10];
         Ok((w[0], other, w))
     }
 }
@@ -275,8 +295,9 @@ fn supply_work_balances_energy_and_losses() {
     assert!(rel < 1e-6, "{rel:e}");
 }
 
-/// The dig cycle's first 7 s (the arm, boom and bucket valves open, the edge cuts the soil,
-/// the lift, the swing motor starts the platform; the pump partly over its relief valve), at
+/// The dig cycle's first 10 s (the arm, boom and bucket valves open, the edge cuts the soil,
+/// the lift, the swing motor starts the platform and the reversed valve brakes it, its
+/// cross-port relief valves open; the pump partly over its relief valve), at
 /// rtol = atol = 1e-10 with the stops at the schedules' corners: the pump's work balances to
 /// 1e-6 of itself. The measured imbalance is far below (2e-16 here; 4e-10 at rtol 1e-5
 /// over 2.5 s, so it does follow the integration error), and leaving out any one term
@@ -296,12 +317,14 @@ fn dig_cycle_pump_work_balances_energy_and_losses() {
         max_steps: 1_000_000,
         ..IntegrateOptions::default()
     };
-    let sol = integrate(&mut ode, &mut radau, 0.0, &x0, 7.0, &io).unwrap();
+    let sol = integrate(&mut ode, &mut radau, 0.0, &x0, 10.0, &io).unwrap();
     println!("{:?}", sol.stats());
     let rel = checked_imbalance(&mut ode, &sol);
     let (work, _, w) = ode.balance(&x0, sol.final_state()).unwrap();
-    // Every kind of term is at work: relief, valves, friction (the motor's viscous), oil, digging.
+    // Every kind of term is at work: relief, valves, friction (the motor's viscous), oil,
+    // digging, and the swing motor's cross-port relief (braking).
     assert!(work > 1e4 && w[1] > 0.0 && w[2] > 0.0 && w[5].abs() > 0.0 && w[8] > 0.0);
+    assert!(w[10] > 1e-3 * work, "port relief {:e} of {work:e}", w[10]);
     let slew = excavator_dynamics::excavator::SLEW;
     let turned = (sol.final_state()[slew] - x0[slew]).to_degrees();
     assert!(

@@ -294,3 +294,53 @@ fn bad_motor_input_is_an_error() {
     assert!(sys.equilibrium_from_locked(&free, &q0, 20e5).is_err());
     assert!(ex.slewing_q(&[0.0; 7]).is_err());
 }
+
+#[path = "../../examples/dig/model.rs"]
+#[allow(dead_code)]
+mod dig;
+
+/// The largest port pressure difference $|p_A - p_B|$ of the dig cycle's swing motor over the
+/// swing out and its braking (0–10 s; the valve reverses at 8.1–8.3 s), Radau5 at rtol 1e-6 as
+/// the example runs it, every step.
+fn swing_braking_pressure(cycle: &dig::DigCycle) -> f64 {
+    use excavator_dynamics::ode::{integrate, IntegrateOptions, Output};
+    let mut sys = cycle.system().unwrap();
+    let k = sys.pressure_index(3);
+    assert_eq!(sys.circuit().drives()[3].actuator.name(), "swing_motor");
+    let io = IntegrateOptions {
+        output: Output::EveryStep,
+        stops: sys.circuit().command_corners(),
+        max_steps: 1_000_000,
+        ..IntegrateOptions::default()
+    };
+    let mut radau = dig::radau(sys.dim(), 1e-6).unwrap();
+    let sol = integrate(&mut sys, &mut radau, 0.0, &cycle.eq.state, 10.0, &io).unwrap();
+    (0..sol.len())
+        .map(|i| {
+            let x = sol.state(i).unwrap();
+            (x[k] - x[k + 1]).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// **The swing motor's cross-port relief valves hold the braking pressure at their setting.**
+/// Braking the platform by reversing the valve ("plugging") drives the motor as a pump against
+/// its closed outlet: without relief valves the outlet climbs to about 550 bar above the inlet;
+/// with them the difference stays within the setting (280 bar) plus the characteristic's
+/// override at the braking flow ($Q/K_r$, under 6 bar at the swing's top speed) and the
+/// rounding width, and reaches the setting (the valves do open).
+#[test]
+fn swing_relief_valves_limit_the_braking_pressure() {
+    let setting = dig::SWING_RELIEF.cracking_pressure;
+    let with = swing_braking_pressure(&dig::DigCycle::new().unwrap());
+    let without = swing_braking_pressure(
+        &dig::DigCycle::with_swing_motor(dig::swing_motor_without_relief().unwrap()).unwrap(),
+    );
+    println!(
+        "largest |p_A − p_B| of the swing motor: {:.1} bar with the relief valves, {:.1} bar without",
+        with / 1e5,
+        without / 1e5
+    );
+    assert!(without > 450e5, "{without:e}");
+    assert!(with > setting && with < setting + 15e5, "{with:e}");
+}
