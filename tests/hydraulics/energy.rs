@@ -299,9 +299,10 @@ fn supply_work_balances_energy_and_losses() {
 /// the lift, the swing motor starts the platform and the reversed valve brakes it, its
 /// cross-port relief valves open; the pump partly over its relief valve), at
 /// rtol = atol = 1e-10 with the stops at the schedules' corners: the pump's work balances to
-/// 1e-6 of itself. The measured imbalance is far below (2e-16 here; 4e-10 at rtol 1e-5
+/// 1e-6 of itself. The measured imbalance is far below (6e-15 here; 4e-10 at rtol 1e-5
 /// over 2.5 s, so it does follow the integration error), and leaving out any one term
-/// breaks it: the smallest, the dampers', is 1.2e-5 of the pump work.
+/// breaks it: the smallest, the dampers', is 1.0e-5 of the pump work, the port relief's
+/// 2.5e-3.
 #[test]
 fn dig_cycle_pump_work_balances_energy_and_losses() {
     let cycle = dig::DigCycle::new().unwrap();
