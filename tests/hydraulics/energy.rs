@@ -26,9 +26,7 @@ use excavator_dynamics::ode::{
 };
 use excavator_dynamics::prelude::*;
 
-#[path = "../../examples/dig/model.rs"]
-#[allow(dead_code)]
-mod dig;
+use super::dig;
 
 const G: f64 = 9.80665;
 const MASS: f64 = 250.0;

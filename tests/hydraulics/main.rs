@@ -6,9 +6,13 @@
 //!   pump and relief valve, digging);
 //! - `slewing`: the slew as a coordinate and the swing motor;
 //! - `digging`: the digging resistance at the cutting edge;
-//! - `common`: what they share (the balancing of state matrices, the locked limit's set-up).
+//! - `common`: what they share (the balancing of state matrices, the locked limit's set-up);
+//! - `dig`: the dig cycle's machine and circuit of `examples/dig/model.rs` (`energy`, `slewing`).
 
 mod common;
+#[path = "../../examples/dig/model.rs"]
+#[allow(dead_code)]
+mod dig;
 mod digging;
 mod drives;
 mod energy;

@@ -5,6 +5,7 @@
 //! twin), and the errors of bad input.
 
 use super::common::{balance, closed_circuit, with_locked_volumes};
+use super::dig;
 use excavator_dynamics::elements::JointSpring;
 use excavator_dynamics::excavator::SLEW;
 use excavator_dynamics::faer::{c64, Mat};
@@ -294,10 +295,6 @@ fn bad_motor_input_is_an_error() {
     assert!(sys.equilibrium_from_locked(&free, &q0, 20e5).is_err());
     assert!(ex.slewing_q(&[0.0; 7]).is_err());
 }
-
-#[path = "../../examples/dig/model.rs"]
-#[allow(dead_code)]
-mod dig;
 
 /// The largest port pressure difference $|p_A - p_B|$ of the dig cycle's swing motor over the
 /// swing out and its braking (0–10 s; the valve reverses at 8.1–8.3 s), Radau5 at rtol 1e-6 as
