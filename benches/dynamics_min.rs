@@ -56,6 +56,7 @@ fn main() {
         })
     );
     // The full right-hand side of the BTH-600 (as `benches/excavator.rs`).
+    use excavator_dynamics::prelude::Machine;
     let ex = excavator_dynamics::prelude::Excavator::bth600();
     let mut q_ex = ex.static_equilibrium().unwrap();
     q_ex[0] += 1e-3;

@@ -1,7 +1,7 @@
 //! Benches of the `ode` module on 12-state systems.
 //!
 //! The main system is the real model, [`Excavator::bth600`] through its [`OdeSystem`] adapter
-//! (`Excavator::ode`, i.e. `excavator::simulation::ExcavatorOde`): every right-hand side call
+//! (`Machine::ode` of the excavator, a `system::MechanicalOde`): every right-hand side call
 //! is the full `Excavator::acceleration` (gravity, supports, cylinders, damping). It starts as
 //! the paper's run does: the static equilibrium with `z_c` displaced by 1 mm, at rest.
 //! [`CoupledOscillators::excavator_scale`] (six coupled, lightly damped linear oscillators with
@@ -30,7 +30,7 @@ use excavator_dynamics::ode::{
     integrate, AdaptiveOptions, Dopri5, Dopri5Options, FnSystem, IntegrateOptions, OdeSystem,
     Output, Radau5, Rk4, Stepper,
 };
-use excavator_dynamics::prelude::Excavator;
+use excavator_dynamics::prelude::{Excavator, Machine};
 use faer::c64;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};

@@ -4,8 +4,8 @@
 //! Usage: `perf_probe OP N [URDF]` with `OP` one of `fk`, `mass`, `nle`, `fd`, `aba` (the
 //! excavator-shaped test chain, or the model of the URDF file given, at a seeded random state), `exacc` (`Excavator::acceleration` of the BTH-600), `exbare` (the same call on
 //! the BTH-600's chain without its force elements: `exacc − exbare` is the elements' share), `rk4` (one RK4 step of the
-//! BTH-600 at 5 µs), `papers_run` (0.1 s at 5 µs = 20 000 RK4 steps) or `dopri5` (0.1 s at rtol
-//! 1e-8, atol 1e-10). Instructions per call are the difference of two runs divided by the
+//! BTH-600 at 5 µs), `papers_run` (0.1 s at 5 µs = 20 000 RK4 steps), `dopri5` (0.1 s at rtol
+//! 1e-8, atol 1e-10) or `equilibrium` (`Excavator::static_equilibrium` of the BTH-600). Instructions per call are the difference of two runs divided by the
 //! difference of their `N`, which cancels the setup:
 //!
 //! ```text
@@ -30,7 +30,8 @@ use excavator_dynamics::test_models::{
 
 fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: perf_probe fk|mass|nle|fd|aba|exacc|exbare|rk4|papers_run|dopri5 N [URDF]";
+    let usage =
+        "usage: perf_probe fk|mass|nle|fd|aba|exacc|exbare|rk4|papers_run|dopri5|equilibrium N [URDF]";
     let (op, n, urdf) = match args.as_slice() {
         [_, op, n] => (op.as_str(), n.parse::<usize>()?, None),
         [_, op, n, path] => (op.as_str(), n.parse::<usize>()?, Some(path)),
@@ -138,6 +139,11 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
             for _ in 0..n {
                 let sol = integrate(&mut ode, &mut dp, 0.0, black_box(&x0), 0.1, &opts)?;
                 black_box(sol.final_state()[0]);
+            }
+        }
+        "equilibrium" => {
+            for _ in 0..n {
+                black_box(black_box(&ex).static_equilibrium()?);
             }
         }
         _ => return Err(usage.into()),

@@ -61,12 +61,19 @@
 //!   ([`equilibrium_from_locked`](hydraulics::HydraulicSystem::equilibrium_from_locked)).
 //! - *Natural frequencies and stability*: [`modal::ModalAnalysis`] (undamped and damped),
 //!   [`modal::frozen_state_analysis`] along a trajectory (the paper's Tables 2 and 3).
+//! - *A machine on tyres or outriggers*: [`machine`] levels any chain on its supports
+//!   ([`SupportedMachine`](machine::SupportedMachine)) and gives any model that owns a
+//!   [`MechanicalSystem`](system::MechanicalSystem) the analyses through the
+//!   [`Machine`](machine::Machine) trait (in the prelude): equilibrium, modes, the motion of any
+//!   body point, the frequency response from any point force to any point, the resonance
+//!   report, the operator-exposure chain. [`Excavator`](excavator::Excavator) is one such
+//!   model; `examples/backhoe_loader.rs` another, on a branched tree.
 //! - *Operator exposure*: [`vibration`] (ISO 2631-1 weightings, VDV, A(8), the
 //!   Directive 2002/44/EC verdict); the seat's motion, the frequency response from the digging
-//!   force at the bucket edge to the seat and the 3–20 Hz resonance report on
-//!   [`Excavator`](excavator::Excavator) (`seat_motion`, `seat_frf`, `resonance_report`); any
-//!   linear model's FRF with [`modal::FrfSolver`]; the whole chain in
-//!   `examples/operator_exposure.rs`.
+//!   force at the bucket edge to the seat and the 3–20 Hz resonance report from the [`machine`]
+//!   layer (on [`Excavator`](excavator::Excavator): `seat_motion`, `seat_frf`,
+//!   `resonance_report`); any linear model's FRF with [`modal::FrfSolver`]; the whole chain in
+//!   [`machine::seat_exposure`] and `examples/operator_exposure.rs`.
 //! - *Load a machine someone else described*: `urdf::from_file` ([`urdf`]) reads a URDF
 //!   document into a [`KinematicTree`](chain::KinematicTree) (feature `urdf`, on by default).
 //! - *Studies at scale*: [`study::pose_map`] over a [`study::PoseGrid`] of poses and payloads,
@@ -102,7 +109,10 @@
 //! - [`workspace`]: the caller-owned buffers that make the inner loop allocation-free.
 //! - [`urdf`]: URDF import into a [`KinematicTree`](chain::KinematicTree) (feature `urdf`) and
 //!   export of any chain.
-//! - [`excavator`]: the BTH-600 model: [`Excavator`](excavator::Excavator),
+//! - [`machine`]: a machine on supports, for any system: levelling, body points, frequency
+//!   responses between points, the resonance report, the exposure chain, the
+//!   [`Machine`](machine::Machine) trait.
+//! - [`excavator`]: the BTH-600 model over the machine layer: [`Excavator`](excavator::Excavator),
 //!   [`ExcavatorParams`](excavator::ExcavatorParams), [`Pose`](excavator::Pose),
 //!   [`Coord`](excavator::Coord).
 //! - [`ode`]: time integration: the [`OdeSystem`](ode::OdeSystem) and [`Stepper`](ode::Stepper)
@@ -112,9 +122,9 @@
 //! - [`vibration`]: operator exposure after ISO 2631-1: frequency weightings (analog and digital),
 //!   weighted r.m.s., MTVV, VDV, $A(8)$ and the Directive 2002/44/EC verdict, the 3–20 Hz
 //!   resonance-band report, the weighted transmissibility of a frequency response. The
-//!   excavator's operator side (seat motion, the FRF from the bucket edge to the seat, the
-//!   resonance report) is on [`Excavator`](excavator::Excavator); `examples/operator_exposure.rs`
-//!   puts it together.
+//!   machine's operator side (body-point motion, the FRF between points, the resonance report,
+//!   the exposure chain) is the [`machine`] layer's; `examples/operator_exposure.rs` puts it
+//!   together for the excavator.
 //! - [`sensitivity`]: eigenvalue and mode-shape sensitivities to named parameters
 //!   ([`eigen_sensitivities`](sensitivity::eigen_sensitivities),
 //!   [`ExcavatorModel`](sensitivity::ExcavatorModel)) on exact matrix derivatives (dual
@@ -136,6 +146,7 @@ pub mod excavator;
 pub mod hydraulics;
 pub mod kinematics;
 pub mod linalg;
+pub mod machine;
 pub mod modal;
 pub mod ode;
 pub mod reference;
@@ -213,6 +224,7 @@ pub mod prelude {
     };
     pub use crate::error::{Error, Result};
     pub use crate::excavator::{Coord, Excavator, ExcavatorParams, Pose};
+    pub use crate::machine::{BodyPoint, Machine, Support, SupportedMachine};
     pub use crate::modal::{DampedModalAnalysis, Frequency, ModalAnalysis};
     pub use crate::ode::{OdeSystem, Stepper};
     pub use crate::spatial::{rot_axis, rot_x, rot_y, rot_z, Mat3, Transform, Vec3};

@@ -180,6 +180,7 @@ proptest! {
 /// (boom α, arm β, bucket γ) and on none of the base coordinates or the others.
 #[test]
 fn bth600_cylinders_act_on_their_joint_only() {
+    use excavator_dynamics::machine::Machine;
     let ex = excavator_dynamics::excavator::Excavator::bth600();
     let q = ex.static_equilibrium().unwrap();
     let qd = [0.01, -0.02, 0.03, 0.1, -0.2, 0.3];

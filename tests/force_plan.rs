@@ -200,6 +200,7 @@ proptest! {
 /// random systems; this is the default machine at a moving state).
 #[test]
 fn bth600_forces_equal_the_elements_one_by_one() {
+    use excavator_dynamics::machine::Machine;
     let ex = excavator_dynamics::excavator::Excavator::bth600();
     let mut q = ex.static_equilibrium().unwrap();
     q[0] += 1e-3;

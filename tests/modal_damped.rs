@@ -6,6 +6,7 @@ mod common;
 
 use common::{spd, symmetric, Rng};
 use excavator_dynamics::chain::MultibodyChain;
+use excavator_dynamics::machine::Machine;
 use excavator_dynamics::modal::{
     DampedEigen, DampedMethod, DampedModalAnalysis, ModalAnalysis, Pole,
 };

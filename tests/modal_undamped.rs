@@ -562,6 +562,7 @@ fn extreme_units_are_solved_exactly_scaled_or_are_an_error() {
 
 #[test]
 fn undamped_into_an_earlier_result_equals_a_fresh_analysis() {
+    use excavator_dynamics::machine::Machine;
     use excavator_dynamics::modal::GeneralizedEigen;
     let ex = excavator_dynamics::excavator::Excavator::bth600();
     let q = ex.static_equilibrium().unwrap();

@@ -5,6 +5,7 @@
 
 use excavator_dynamics::chain::MultibodyChain;
 use excavator_dynamics::excavator::{Excavator, ExcavatorParams, Pose};
+use excavator_dynamics::machine::Machine;
 use excavator_dynamics::modal::ModalAnalysis;
 use excavator_dynamics::reference::table1_q;
 use excavator_dynamics::sensitivity::{

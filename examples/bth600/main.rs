@@ -23,7 +23,9 @@ mod svg;
 
 use excavator_dynamics::excavator::{run_analysis, AnalysisReport, StepperChoice};
 use excavator_dynamics::modal::ModalAnalysis;
-use excavator_dynamics::prelude::{Coord, Excavator, ExcavatorParams, MultibodyChain, Pose};
+use excavator_dynamics::prelude::{
+    Coord, Excavator, ExcavatorParams, Machine, MultibodyChain, Pose,
+};
 use excavator_dynamics::reference::{self, TABLE2_HZ, TABLE2_RAD_S, TABLE3};
 use excavator_dynamics::system::StiffnessChoice;
 use std::fmt::Write as _;

@@ -1,7 +1,9 @@
 //! The seat under a periodic digging resistance, shared by the `operator_exposure` and `bth600`
-//! examples: the load, the nonlinear simulation of the machine under it, and the seat's
-//! ISO 2631-1 weighted accelerations from the simulation and from the linear frequency
-//! response (Parseval over the harmonics), whose ratio is the nonlinearity's share.
+//! examples and `tests/bucket_linkage.rs`: the excavator's load for the machine layer's
+//! operator-exposure chain (`machine::seat_exposure`: the nonlinear simulation of the machine
+//! under it, and the seat's ISO 2631-1 weighted accelerations from the simulation and from the
+//! linear frequency response, Parseval over the harmonics, whose ratio is the nonlinearity's
+//! share).
 //!
 //! The load is the fluctuation of the cutting force about its mean (which only shifts the
 //! equilibrium): `F(t) = Σ_{k=1..5} (4 kN / k) · sin(2π k f0 t + 0.7 k²)`, f0 = 1.5 Hz (the
@@ -13,21 +15,11 @@
 // Each example that includes this module uses a part of it.
 #![allow(dead_code)]
 
-use std::f64::consts::PI;
-use std::sync::Arc;
-
-use excavator_dynamics::elements::ForceLaw;
 use excavator_dynamics::excavator::frames;
 use excavator_dynamics::kinematics::forward_kinematics;
-use excavator_dynamics::modal::{FrfSolver, ResponseQuantity};
-use excavator_dynamics::ode::{integrate, IntegrateOptions, Rk4};
+use excavator_dynamics::machine::{ExposureRun, Harmonic, PeriodicLoad, SeatExposure};
 use excavator_dynamics::prelude::*;
-use excavator_dynamics::spatial::Vec3;
-use excavator_dynamics::vibration::{
-    periodic_weighted_rms, recommended_sample_rate, AxisExposure, Signal, Weighting,
-    WeightingFilter,
-};
-use faer::c64;
+use excavator_dynamics::vibration::Weighting;
 
 /// Fundamental of the digging-resistance fluctuation, Hz.
 pub const F0_HZ: f64 = 1.5;
@@ -45,38 +37,25 @@ pub const WEIGHTINGS: [Weighting; 3] = [Weighting::Wd, Weighting::Wd, Weighting:
 pub const AXES: [&str; 3] = ["x fore-aft", "y lateral", "z vertical"];
 
 /// The harmonics `(f_k, F_k, φ_k)` of the digging-resistance fluctuation.
-pub fn harmonics() -> Vec<(f64, f64, f64)> {
+pub fn harmonics() -> Vec<Harmonic> {
     (1..=N_HARMONICS)
         .map(|k| {
             let kf = k as f64;
-            (kf * F0_HZ, F1_N / kf, 0.7 * kf * kf)
+            Harmonic {
+                frequency_hz: kf * F0_HZ,
+                amplitude: F1_N / kf,
+                phase: 0.7 * kf * kf,
+            }
         })
         .collect()
 }
 
-/// The seat's response to the digging load, simulated and predicted.
-pub struct SeatResponse {
-    /// The frequency response from a unit force at E along `direction` to the seat's
-    /// acceleration in the platform's axes.
-    pub frf: FrfSolver,
-    /// The weighted simulated accelerations per seat axis (after the transient).
-    pub simulated: Vec<AxisExposure>,
-    /// The steady-state weighted r.m.s. the FRF predicts per seat axis.
-    pub predicted: [f64; 3],
-    /// RK4 steps taken.
-    pub steps: usize,
-    /// The sample rate (= 1/h), Hz.
-    pub sample_rate: f64,
-}
+/// The seat's response to the digging load, simulated and predicted (the machine layer's
+/// operator-exposure chain).
+pub type SeatResponse = SeatExposure;
 
-impl SeatResponse {
-    /// Simulated over predicted a_w minus one, on seat axis `axis`.
-    pub fn gap(&self, axis: usize) -> f64 {
-        self.simulated[axis].a_w / self.predicted[axis] - 1.0
-    }
-}
-
-/// The seat's response of `ex` at its equilibrium `q` over `t_end` seconds of digging.
+/// The seat's response of `ex` at its equilibrium `q` over `t_end` seconds of digging: the
+/// machine layer's exposure chain with the excavator's cutting edge, seat and load.
 pub fn seat_response(
     ex: &Excavator,
     q: &[f64],
@@ -85,66 +64,16 @@ pub fn seat_response(
     let mut kws = Workspace::new(ex.chain());
     forward_kinematics(ex.chain(), &mut kws, q)?;
     let platform = kws.world_t_frame(frames::PLATFORM).rotation;
-    let [dx, dy, dz] = DIRECTION_PLATFORM;
-    let direction = platform.mul_vec(Vec3::new(dx, dy, dz));
-    let mut frf = ex.seat_frf(q, direction, ResponseQuantity::Acceleration)?;
-
-    let h = harmonics();
-    let law_h = h.clone();
-    let sys = ex.with_digging_force(ForceLaw::Function(Arc::new(move |t| {
-        let f: f64 = law_h
-            .iter()
-            .map(|&(f, a, ph)| a * (2.0 * PI * f * t + ph).sin())
-            .sum();
-        direction.scale(f)
-    })))?;
-    let fs = recommended_sample_rate(Weighting::Wk);
-    let mut ode = sys.ode();
-    let n = q.len();
-    let mut x0 = vec![0.0; 2 * n];
-    x0[..n].copy_from_slice(q);
-    let iopts = IntegrateOptions {
-        step: Some(1.0 / fs),
-        max_steps: 100_000_000,
-        ..IntegrateOptions::default()
+    let load = PeriodicLoad {
+        at: ex.cutting_edge().into(),
+        direction: platform.mul_vec(Vec3::from_array(DIRECTION_PLATFORM)),
+        harmonics: harmonics(),
     };
-    let sol = integrate(&mut ode, &mut Rk4::new(2 * n), 0.0, &x0, t_end, &iopts)?;
-    let (sf, sp) = ex.seat_point();
-    let traj = sys.point_trajectory(sol.times(), sol.states(), sf, sp)?;
-    // Seat accelerations in platform axes, the last sample (t_end) dropped so that every sample
-    // stands for one interval.
-    let m = traj.len() - 1;
-    let mut axes = [vec![0.0; m], vec![0.0; m], vec![0.0; m]];
-    for (i, p) in traj.iter().take(m).enumerate() {
-        let a = p.in_frame_axes().acceleration;
-        axes[0][i] = a.x;
-        axes[1][i] = a.y;
-        axes[2][i] = a.z;
-    }
-    let skip = (SETTLE_S * fs).round() as usize;
-    let mut simulated = Vec::new();
-    for (a, w) in axes.iter_mut().zip(WEIGHTINGS) {
-        let mut filter = WeightingFilter::new(w, fs)?;
-        filter.process_in_place(a)?;
-        simulated.push(AxisExposure::from_weighted(&Signal::with_rate(
-            &a[skip..],
-            fs,
-        )?)?);
-    }
-    let mut g = [c64::new(0.0, 0.0); 3];
-    let amps: Vec<(f64, f64)> = h.iter().map(|&(f, a, _)| (f, a)).collect();
-    let mut predicted = [0.0; 3];
-    for (axis, p) in predicted.iter_mut().enumerate() {
-        *p = periodic_weighted_rms(&amps, WEIGHTINGS[axis], |f| {
-            frf.evaluate(f, &mut g)?;
-            Ok(g[axis].norm())
-        })?;
-    }
-    Ok(SeatResponse {
-        frf,
-        simulated,
-        predicted,
-        steps: sol.stats().steps(),
-        sample_rate: fs,
-    })
+    let run = ExposureRun {
+        duration_s: t_end,
+        settle_s: SETTLE_S,
+        weightings: WEIGHTINGS,
+        ..ExposureRun::default()
+    };
+    Ok(ex.seat_exposure(q, &load, ex.seat_point().into(), &run)?)
 }

@@ -486,6 +486,7 @@ impl SupportGroup {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::machine::Machine;
 
     /// The default machine runs on the closed forms: its four supports (all on the
     /// undercarriage) form one group and its three cylinders are hinges (each spans one joint),

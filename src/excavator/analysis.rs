@@ -12,6 +12,7 @@ use super::model::Excavator;
 use super::pose::Coord;
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite, Error, Result};
+use crate::machine::Machine;
 use crate::modal::{frozen_state_analysis, DampedModalAnalysis, FrozenStateTable, ModalAnalysis};
 use crate::ode::{Dopri5, Dopri5Options, IntegrateOptions, Output, Rk4, Solution};
 use crate::system::StiffnessChoice;

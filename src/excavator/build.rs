@@ -2,15 +2,13 @@
 
 use super::params::{BucketDrive, CylinderParams, ExcavatorParams};
 use super::pose::Pose;
-use crate::chain::{Joint, MultibodyChain, RigidBody, SerialChain};
+use crate::chain::{Joint, RigidBody, SerialChain};
 use crate::elements::{
     Attachment, CylinderSpec, Element, FourBarLinkage, FourBarSpec, HydraulicCylinder,
-    SupportSpring,
 };
 use crate::error::{Error, Result};
-use crate::kinematics::{forward_kinematics, point_jacobian, point_position};
+use crate::machine::{Machine, Support, SupportedMachine};
 use crate::spatial::{rot_z, Transform, Vec3};
-use crate::system::MechanicalSystem;
 use crate::workspace::Workspace;
 use num_traits::Float;
 
@@ -193,28 +191,6 @@ pub(crate) fn cylinder_spec(c: &CylinderParams, bulk_modulus: f64) -> CylinderSp
     }
 }
 
-/// The scratch of levelling and locking the excavator at a pose: a kinematics workspace (left
-/// at the locked pose), a point Jacobian and the supports' gradients. [`Excavator`] keeps one,
-/// so that moving it to another pose allocates nothing.
-///
-/// [`Excavator`]: super::Excavator
-#[derive(Debug, Clone)]
-pub(crate) struct PoseScratch {
-    ws: Workspace,
-    jacobian: Vec<Vec3>,
-    grads: Vec<[f64; 3]>,
-}
-
-impl PoseScratch {
-    fn new(chain: &SerialChain, supports: usize) -> Self {
-        PoseScratch {
-            ws: Workspace::new(chain),
-            jacobian: vec![Vec3::zeros(); chain.dof()],
-            grads: vec![[0.0; 3]; supports],
-        }
-    }
-}
-
 /// The frames' placements ([`frame_offsets`]) of `p` at `pose`'s slew.
 fn pose_offsets(p: &ExcavatorParams, pose: &Pose) -> [Transform; 7] {
     frame_offsets(
@@ -231,31 +207,26 @@ fn bucket_body(p: &ExcavatorParams) -> RigidBody {
     p.bucket.rigid_body().combined(&p.payload.rigid_body())
 }
 
-/// The mechanical system of the excavator: the chain, one [`SupportSpring`] per support
-/// (unloaded heights from the levelling loads), the three [`HydraulicCylinder`]s locked at the
-/// pose. Returns it with the support loads and the scratch that [`repose_system`] reuses.
-pub(crate) fn build_system(
+/// The excavator as a machine on supports: the chain levelled on one [`Support`] per support
+/// (on the undercarriage, [`SupportedMachine`] finds the loads and free heights), then the three
+/// [`HydraulicCylinder`]s locked at the pose.
+pub(crate) fn build_machine(
     p: &ExcavatorParams,
     pose: &Pose,
-) -> Result<(MechanicalSystem<SerialChain>, Vec<f64>, PoseScratch)> {
+) -> Result<SupportedMachine<SerialChain>> {
     let chain = build_chain(p, pose)?;
     let q0 = pose.locked_q();
-    let mut scratch = PoseScratch::new(&chain, p.supports.len());
-    let mut preloads = vec![0.0; p.supports.len()];
-    levelling_preloads(&chain, p, &mut scratch, &q0, &mut preloads)?;
-    let mut elements: Vec<Element> = Vec::with_capacity(p.supports.len() + 3);
-    for (i, (s, f)) in p.supports.iter().zip(&preloads).enumerate() {
-        let point = Vec3::from_array(s.position);
-        let spring = SupportSpring::new(
+    let supports = p.supports.iter().enumerate().map(|(i, s)| {
+        Support::new(
             format!("supports[{i}]"),
             frames::UNDERCARRIAGE,
-            point,
+            Vec3::from_array(s.position),
             s.stiffness,
-            free_height(&scratch.ws, point, s.stiffness, *f),
-        )?
-        .with_damping(s.damping)?;
-        elements.push(spring.into());
-    }
+        )
+        .with_damping(s.damping)
+    });
+    let mut machine = SupportedMachine::new(chain, &q0, supports)?;
+    let mut cylinders = Vec::with_capacity(CylinderId::ALL.len());
     for id in CylinderId::ALL {
         let c = id.params(p);
         let (fa, fb) = id.frames();
@@ -264,7 +235,7 @@ pub(crate) fn build_system(
             (CylinderId::Bucket, BucketDrive::Linkage(l)) => {
                 let linkage = FourBarLinkage::new(
                     BUCKET_LINKAGE,
-                    &chain,
+                    machine.system().chain(),
                     FourBarSpec {
                         driven_frame: fb,
                         base_pin: c.base_pin,
@@ -283,262 +254,59 @@ pub(crate) fn build_system(
                     Attachment::on_frame(fa, Vec3::from_array(c.base_pin)),
                     Attachment::on_frame(fb, Vec3::from_array(c.rod_pin)),
                 );
-                let locked = pin_distance(&scratch.ws, a, b);
+                let locked = pin_distance(machine.levelled_kinematics(), a, b);
                 HydraulicCylinder::new(id.name(), spec, a, b, locked)?
             }
         };
-        elements.push(cyl.with_damping(c.damping)?.into());
+        cylinders.push(cyl.with_damping(c.damping)?);
     }
-    let mut system = MechanicalSystem::new(chain);
-    for e in elements {
-        system.add_element(e)?;
+    for cyl in cylinders {
+        machine.add_element(cyl)?;
     }
-    Ok((system, preloads, scratch))
+    Ok(machine)
 }
 
-/// Moves `system`, built by [`build_system`] for `p` at another pose (and payload), to `pose`
+/// Moves `machine`, built by [`build_machine`] for `p` at another pose (and payload), to `pose`
 /// with `p`'s payload in place: the platform's slew and the bucket's body in the chain, the
-/// levelling loads into `preloads`, the supports' free heights and the cylinders' locks. The
-/// result equals [`build_system`]`(p, pose)` bit for bit (tested); nothing is allocated.
-pub(crate) fn repose_system(
+/// supports levelled again, the cylinders relocked. The result equals
+/// [`build_machine`]`(p, pose)` bit for bit (tested); nothing is allocated.
+pub(crate) fn repose_machine(
     p: &ExcavatorParams,
     pose: &Pose,
-    system: &mut MechanicalSystem<SerialChain>,
-    preloads: &mut [f64],
-    scratch: &mut PoseScratch,
+    machine: &mut SupportedMachine<SerialChain>,
 ) -> Result<()> {
     let q0 = pose.locked_q();
     let offsets = pose_offsets(p, pose);
-    system.update_in_place(|chain, elements| {
-        chain.tree_mut().set_frames([
-            (
-                frames::PLATFORM,
-                offsets[frames::PLATFORM],
-                p.platform.rigid_body(),
-            ),
-            (frames::BUCKET, offsets[frames::BUCKET], bucket_body(p)),
-        ])?;
-        levelling_preloads(chain, p, scratch, &q0, preloads)?;
-        let (supports, cylinders) = elements.split_at_mut(p.supports.len());
-        for ((e, s), f) in supports.iter_mut().zip(&p.supports).zip(preloads.iter()) {
-            if let Element::Support(e) = e {
-                let z0 = free_height(&scratch.ws, Vec3::from_array(s.position), s.stiffness, *f);
-                e.set_free_height(z0)?;
+    machine.update_in_place(
+        &q0,
+        |chain| {
+            chain.tree_mut().set_frames([
+                (
+                    frames::PLATFORM,
+                    offsets[frames::PLATFORM],
+                    p.platform.rigid_body(),
+                ),
+                (frames::BUCKET, offsets[frames::BUCKET], bucket_body(p)),
+            ])
+        },
+        |ws, cylinders| {
+            for e in cylinders {
+                if let Element::Cylinder(e) = e {
+                    e.relock(e.length(ws, &q0)?)?;
+                }
             }
-        }
-        for e in cylinders {
-            if let Element::Cylinder(e) = e {
-                e.relock(e.length(&scratch.ws, &q0)?)?;
-            }
-        }
-        Ok(())
-    })
-}
-
-/// The free height $w_{i0} = w_i(q_0) - F_i/k_i$ of a support under `point` of the
-/// undercarriage carrying `load` at the pose of `ws`.
-fn free_height(ws: &Workspace, point: Vec3, stiffness: f64, load: f64) -> f64 {
-    let z = ws
-        .world_t_frame(frames::UNDERCARRIAGE)
-        .transform_point(point)
-        .z;
-    z - load / stiffness
+            Ok(())
+        },
+    )
 }
 
 /// The distance of two pins at the pose of `ws`.
 fn pin_distance(ws: &Workspace, a: Attachment, b: Attachment) -> f64 {
-    let world = |at: &Attachment| match at.frame {
-        Some(f) => point_position(ws, f, at.point),
-        None => at.point,
-    };
-    (world(&b) - world(&a)).norm()
+    (b.position(ws) - a.position(ws)).norm()
 }
 
-/// The support loads $F_i$ (N) at the locked pose, where the outriggers level the machine,
-/// into `loads`; leaves `scratch.ws` at the kinematics of `q_locked`.
-///
-/// Levelling leaves one free load pattern per support beyond three (the "twist" of a
-/// statically indeterminate stance), so a rule is needed. The loads are the most even positive
-/// ones that balance the gravity generalized force $Q_g$ of all bodies on the base coordinates:
-/// they maximize $\sum_i \ln F_i$ subject to $\sum_i F_i g_i = Q_g$,
-/// $g_i = \partial w_i/\partial(z_c, \varphi, \theta)$. The optimum is $F_i = 1/(\lambda\cdot g_i)$, with
-/// $\lambda$ maximizing the concave dual $\sum_i \ln(\lambda\cdot g_i) - \lambda\cdot Q_g$ (damped
-/// Newton). A solution exists exactly when the weight acts strictly inside the support polygon;
-/// otherwise the machine tips and construction fails. The free heights of the supports follow
-/// as $w_{i0} = w_i(q_0) - F_i/k_i$.
-fn levelling_preloads(
-    chain: &SerialChain,
-    p: &ExcavatorParams,
-    scratch: &mut PoseScratch,
-    q_locked: &[f64],
-    loads: &mut [f64],
-) -> Result<()> {
-    let PoseScratch {
-        ws,
-        jacobian: jv,
-        grads,
-    } = scratch;
-    forward_kinematics(chain, ws, q_locked)?;
-    // Gravity generalized force on the base coordinates.
-    let g = chain.gravity();
-    let mut qg = [0.0; 3];
-    for f in 0..chain.n_frames() {
-        let body = chain.body(f);
-        if body.mass == 0.0 {
-            continue;
-        }
-        point_jacobian(chain, ws, f, body.com, jv);
-        for (k, slot) in qg.iter_mut().enumerate() {
-            *slot += body.mass * jv[k].dot(g);
-        }
-    }
-    // Support gradients.
-    for (s, gi) in p.supports.iter().zip(grads.iter_mut()) {
-        point_jacobian(
-            chain,
-            ws,
-            frames::UNDERCARRIAGE,
-            Vec3::from_array(s.position),
-            jv,
-        );
-        *gi = [jv[0].z, jv[1].z, jv[2].z];
-    }
-    let lambda = even_loads(grads, qg).ok_or_else(|| tipping_error(p))?;
-    for (f, gi) in loads.iter_mut().zip(grads.iter()) {
-        *f = support_load(&lambda, gi);
-    }
-    Ok(())
-}
-
-/// The error of a stance that cannot carry the machine.
+/// The error of a stance that cannot carry the machine (the machine layer's, with the
+/// excavator's support count).
 pub(crate) fn tipping_error(p: &ExcavatorParams) -> Error {
-    Error::invalid(
-        "supports",
-        p.supports.len() as f64,
-        "the weight acts outside the support polygon at this pose: the machine tips",
-    )
-}
-
-/// The loads $F_i = 1/(\lambda\cdot g_i)$ of the dual optimum $\lambda$.
-pub(crate) fn loads_from_multipliers<T: Float>(grads: &[[T; 3]], lambda: &[T; 3]) -> Vec<T> {
-    grads.iter().map(|gi| support_load(lambda, gi)).collect()
-}
-
-/// The load $F_i = 1/(\lambda\cdot g_i)$ of one support of gradient `gi`.
-fn support_load<T: Float>(lambda: &[T; 3], gi: &[T; 3]) -> T {
-    dot3(lambda, gi).recip()
-}
-
-fn dot3<T: Float>(a: &[T; 3], b: &[T; 3]) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-/// Maximizes the concave dual $D(\lambda) = \sum_i \ln(\lambda\cdot g_i) - \lambda\cdot Q$ by
-/// Newton's method with backtracking; `None` if the problem is infeasible (no positive loads)
-/// or the iteration fails. Generic over the scalar: run on dual numbers (crate::sensitivity)
-/// the iteration carries the derivative of the optimum along, and the final full Newton step
-/// makes it the implicit-function derivative to the accuracy of the optimum.
-pub(crate) fn even_loads<T: Float>(grads: &[[T; 3]], q: [T; 3]) -> Option<[T; 3]> {
-    let c = |x: f64| T::from(x).expect("f64 fits");
-    let (zero, one) = (T::zero(), T::one());
-    let n = c(grads.len() as f64);
-    if q[0].is_nan() || q[0] <= zero {
-        return None;
-    }
-    let dual = |l: &[T; 3]| -> Option<T> {
-        let mut d = -dot3(l, &q);
-        for g in grads {
-            let s = dot3(l, g);
-            if s.is_nan() || s <= zero {
-                return None;
-            }
-            d = d + s.ln();
-        }
-        Some(d)
-    };
-    // Equal loads W/n as the start (g_i\lbrack 0\rbrack = 1 for the heave coordinate).
-    let mut l = [n / q[0], zero, zero];
-    let mut d = dual(&l)?;
-    for _ in 0..100 {
-        let mut grad = [-q[0], -q[1], -q[2]];
-        let mut hess = [[zero; 3]; 3];
-        for g in grads {
-            let s = dot3(&l, g);
-            for r in 0..3 {
-                grad[r] = grad[r] + g[r] / s;
-                for cc in 0..3 {
-                    hess[r][cc] = hess[r][cc] + g[r] * g[cc] / (s * s);
-                }
-            }
-        }
-        // Newton step: H p = grad (D is concave, -H its Hessian).
-        let step = solve3(hess, grad)?;
-        let decrement = dot3(&step, &grad);
-        // The Newton decrement is the squared error of `l` in the Hessian norm. Below 1e-12 the
-        // full step is safe and brings it to ~1e-24: take it and stop. (A tighter test cannot be
-        // met in f64: the sufficient-increase condition below then asks for less than one ulp of
-        // `d`, and the line search failed at the optimum, reporting a false tip-over.)
-        if decrement < c(1e-12) * (one + d.abs()) {
-            let last = [l[0] + step[0], l[1] + step[1], l[2] + step[2]];
-            return Some(if dual(&last).is_some() { last } else { l });
-        }
-        let mut t = one;
-        loop {
-            let trial = [l[0] + t * step[0], l[1] + t * step[1], l[2] + t * step[2]];
-            if let Some(dt) = dual(&trial) {
-                if dt >= d + c(0.25) * t * decrement {
-                    l = trial;
-                    d = dt;
-                    break;
-                }
-            }
-            t = t * c(0.5);
-            if t < c(1e-12) {
-                // No increase is measurable any more: converged to rounding, or stuck.
-                return (decrement < c(1e-8) * (one + d.abs())).then_some(l);
-            }
-        }
-    }
-    None
-}
-
-/// Solves the 3×3 system `a x = b` by Cramer's rule; `None` if `a` is singular (relative
-/// determinant below 1e-12).
-fn solve3<T: Float>(a: [[T; 3]; 3], b: [T; 3]) -> Option<[T; 3]> {
-    let det = |m: &[[T; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(&a);
-    let scale = a[0][0] * a[1][1] * a[2][2];
-    if d.is_nan() || d.abs() <= T::from(1e-12).expect("f64 fits") * scale.abs() {
-        return None;
-    }
-    let mut x = [T::zero(); 3];
-    for (c, slot) in x.iter_mut().enumerate() {
-        let mut m = a;
-        for r in 0..3 {
-            m[r][c] = b[r];
-        }
-        *slot = det(&m) / d;
-    }
-    Some(x)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn cramer_solves_a_known_system() {
-        let a = [[4.0, 1.0, 0.0], [1.0, 3.0, 1.0], [0.0, 1.0, 2.0]];
-        let x = [1.0, -2.0, 0.5];
-        let b = [4.0 * 1.0 - 2.0, 1.0 - 6.0 + 0.5, -2.0 + 1.0];
-        let s = solve3(a, b).unwrap();
-        for (u, v) in s.iter().zip(x) {
-            assert!((u - v).abs() < 1e-14);
-        }
-        assert!(solve3([[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 0.0, 1.0]], b).is_none());
-    }
+    crate::machine::tipping_error(p.supports.len())
 }

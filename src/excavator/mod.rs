@@ -18,21 +18,23 @@
 //! ${}^{4}T_5 = T(l_4 e_x)\,R_y(\gamma)$ (world z down, gravity along +z).
 //!
 //! Elements: every support $i$ is a vertical spring and damper at $(x_i, y_i, h)$ of the
-//! undercarriage frame, preloaded so that the machine is level at the locked pose
-//! ([`Excavator::support_preloads`]); every hydraulic cylinder is an oil spring of stiffness
+//! undercarriage frame, preloaded so that the machine is level at the locked pose (levelled by
+//! the [machine layer](crate::machine), [`Excavator::support_preloads`]); every hydraulic cylinder is an oil spring of stiffness
 //! $k = nE(A_p^2/V_p + A_r^2/V_r)$ between its pins with free length equal to the pin distance
 //! at the locked pose, plus a viscous damper. The potential energy (paper, eq. 2's $E_p$) is the
 //! gravity potential of the bodies plus the elastic energy of the elements; its Hessian at the
 //! equilibrium is the rigidity matrix $B$ of eq. 3, the elastic part alone the paper's $B$
 //! (the text before Table 2).
 //!
-//! The operator's side (issue 7): [`Excavator::seat_motion`] (the seat S's acceleration
-//! $J_S\ddot q + \dot J_S\dot q$ with $\ddot q$ from the equations of motion, in world or
-//! platform axes), [`Excavator::with_digging_force`] (a digging resistance $F(t)$ at the cutting
-//! edge E, generalized force $J_E^\mathsf{T}F$), [`Excavator::seat_frf`] (the frequency response
-//! from a unit force at E to the seat's motion in the platform axes, input $b = J_E^\mathsf{T}e$,
-//! output $L = R_2^\mathsf{T} J_S$) and [`Excavator::resonance_report`] (every natural frequency
-//! with its dominant coordinate against the 3–20 Hz band and an ISO 2631-1 weighting).
+//! [`Excavator`] is a thin model over the [machine layer](crate::machine): it is a
+//! [`Machine`](crate::machine::Machine), so the equilibrium, matrices, equations of motion,
+//! modes, point motions, frequency responses, resonance report and exposure chain are the
+//! layer's, for this system. The operator's side (issue 7) binds the excavator's points:
+//! [`Excavator::seat_motion`] (the seat S's acceleration $J_S\ddot q + \dot J_S\dot q$ with
+//! $\ddot q$ from the equations of motion), [`Excavator::with_digging_force`] (a digging
+//! resistance $F(t)$ at the cutting edge E, generalized force $J_E^\mathsf{T}F$) and
+//! [`Excavator::seat_frf`] (the frequency response from a unit force at E to the seat's motion in
+//! the platform axes, input $b = J_E^\mathsf{T}e$, output $L = R_2^\mathsf{T} J_S$).
 //!
 //! ```
 //! use excavator_dynamics::prelude::*;
@@ -49,22 +51,17 @@ mod model;
 mod operator;
 mod params;
 mod pose;
-mod simulation;
 mod slewing;
 
+pub(crate) use crate::machine::{even_loads, loads_from_multipliers};
 pub use analysis::{run_analysis, AnalysisOptions, AnalysisReport, StepperChoice};
-pub(crate) use build::{
-    even_loads, frame_joints, frame_offsets, loads_from_multipliers, parallel_equivalent,
-    tipping_error,
-};
+pub(crate) use build::{frame_joints, frame_offsets, parallel_equivalent, tipping_error};
 pub use build::{frames, CylinderId, BUCKET_LINKAGE};
 pub use layout::{diagonal_stance, BaseStiffness};
 pub use model::Excavator;
-pub(crate) use operator::resonance_entries;
 pub use params::{
     BodyParams, BucketDrive, BucketLinkageParams, CylinderParams, ExcavatorParams, SupportParams,
     PAPER_BASE_STIFFNESS, PAPER_TOTAL_MASS, SUPPORT_DAMPING_TIME,
 };
 pub use pose::{Coord, Pose};
-pub use simulation::{state_names, ExcavatorOde};
 pub use slewing::SLEW;

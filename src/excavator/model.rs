@@ -1,17 +1,22 @@
 //! [`Excavator`]: the validated BTH-600 model (chain, supports, cylinders) at a pose.
 
-use super::build::{build_system, repose_system, CylinderId, PoseScratch};
+use super::build::{build_machine, repose_machine, CylinderId};
 use super::params::{BodyParams, ExcavatorParams};
 use super::pose::Pose;
 use crate::chain::{Joint, MultibodyChain, RigidBody, SerialChain};
 use crate::elements::Element;
-use crate::error::{check_finite_slice, Result};
-use crate::modal::{DampedModalAnalysis, ModalAnalysis};
+use crate::error::Result;
+use crate::machine::{Machine, SupportedMachine};
 use crate::spatial::{Transform, Vec3};
-use crate::system::{Equilibrium, LinearModel, MechanicalSystem, StiffnessChoice, SystemWorkspace};
-use faer::Mat;
+use crate::system::MechanicalSystem;
 
-/// The 6-DOF hydraulic excavator of the paper at a pose (see the [module documentation](super)).
+/// The 6-DOF hydraulic excavator of the paper at a pose (see the [module documentation](super)):
+/// a thin model over the [machine layer](crate::machine). It owns a [`SupportedMachine`] (the
+/// chain levelled on its supports, the cylinders locked at the pose) and is a [`Machine`]: the
+/// equilibrium, the matrices, the equations of motion, the modes, the point motions and
+/// frequency responses all come from that trait (in the prelude); what is here is the
+/// excavator's own — its parameters and pose, its named points (seat, cutting edge) and
+/// cylinders.
 ///
 /// Coordinates $q = \lbrack z_c, \varphi, \theta, \alpha, \beta, \gamma \rbrack$ (index them with
 /// [`Coord`](super::Coord)) are absolute joint positions; the locked pose is
@@ -33,9 +38,7 @@ use faer::Mat;
 pub struct Excavator {
     params: ExcavatorParams,
     pose: Pose,
-    system: MechanicalSystem<SerialChain>,
-    support_preloads: Vec<f64>,
-    scratch: PoseScratch,
+    machine: SupportedMachine<SerialChain>,
 }
 
 impl Excavator {
@@ -49,13 +52,11 @@ impl Excavator {
     pub fn new(params: ExcavatorParams, pose: Pose) -> Result<Excavator> {
         params.validate()?;
         pose.validate()?;
-        let (system, support_preloads, scratch) = build_system(&params, &pose)?;
+        let machine = build_machine(&params, &pose)?;
         Ok(Excavator {
             params,
             pose,
-            system,
-            support_preloads,
-            scratch,
+            machine,
         })
     }
 
@@ -94,13 +95,7 @@ impl Excavator {
     fn repose(&mut self, pose: Pose, payload: BodyParams) -> Result<()> {
         self.pose = pose;
         self.params.payload = payload;
-        repose_system(
-            &self.params,
-            &self.pose,
-            &mut self.system,
-            &mut self.support_preloads,
-            &mut self.scratch,
-        )
+        repose_machine(&self.params, &self.pose, &mut self.machine)
     }
 
     /// The BTH-600 with [`ExcavatorParams::bth600`] at [`Pose::paper`].
@@ -136,12 +131,12 @@ impl Excavator {
 
     /// The underlying serial chain.
     pub fn chain(&self) -> &SerialChain {
-        self.system.chain()
+        self.machine.system().chain()
     }
 
-    /// The mechanical system (chain, supports, cylinders) for everything not wrapped here.
-    pub fn system(&self) -> &MechanicalSystem<SerialChain> {
-        &self.system
+    /// The machine on its supports (the levelled system and the support loads).
+    pub fn machine(&self) -> &SupportedMachine<SerialChain> {
+        &self.machine
     }
 
     /// The locked configuration `[0, 0, 0, α0, β0, γ0]`.
@@ -153,7 +148,7 @@ impl Excavator {
     /// pose, m.
     pub fn cylinder_free_lengths(&self) -> [f64; 3] {
         let mut out = [0.0; 3];
-        let cylinders = self.system.elements().iter().filter_map(|e| match e {
+        let cylinders = self.system().elements().iter().filter_map(|e| match e {
             Element::Cylinder(c) => Some(c.locked_length()),
             _ => None,
         });
@@ -166,7 +161,7 @@ impl Excavator {
     /// Load of each support at the locked pose, N (they level the machine and sum to its
     /// weight).
     pub fn support_preloads(&self) -> &[f64] {
-        &self.support_preloads
+        self.machine.support_loads()
     }
 
     /// The operator seat point S: its frame and its position in that frame.
@@ -186,133 +181,20 @@ impl Excavator {
     pub fn cylinders(&self) -> [CylinderId; 3] {
         CylinderId::ALL
     }
+}
 
-    /// The static equilibrium $q^*$ with gravity and every element, by Newton's method from the
-    /// locked pose.
-    ///
-    /// # Errors
-    /// [`Error::NoConvergence`](crate::Error::NoConvergence),
-    /// [`Error::UnstableEquilibrium`](crate::Error::UnstableEquilibrium) or element errors.
-    pub fn static_equilibrium(&self) -> Result<Vec<f64>> {
-        Ok(self.static_equilibrium_report()?.q)
+/// The excavator is a [`Machine`]: its system is the levelled machine's, its equilibrium starts
+/// at the locked pose.
+impl Machine for Excavator {
+    type Chain = SerialChain;
+
+    #[inline]
+    fn system(&self) -> &MechanicalSystem<SerialChain> {
+        self.machine.system()
     }
 
-    /// [`static_equilibrium`](Self::static_equilibrium) with the iteration count and residual.
-    ///
-    /// # Errors
-    /// As [`static_equilibrium`](Self::static_equilibrium).
-    pub fn static_equilibrium_report(&self) -> Result<Equilibrium> {
-        self.system.static_equilibrium(&self.locked_q())
-    }
-
-    /// The rigidity matrix $B(q) = \partial^2 V/\partial q^2$, elastic plus gravity (the
-    /// physically consistent small-motion stiffness).
-    ///
-    /// # Errors
-    /// Bad `q`; a cylinder out of stroke.
-    pub fn rigidity_matrix(&self, q: &[f64]) -> Result<Mat<f64>> {
-        self.system.rigidity_matrix(q)
-    }
-
-    /// The elastic rigidity matrix $B_{el}(q)$ alone (supports and cylinders, with their
-    /// preload terms): the paper's $B$.
-    ///
-    /// # Errors
-    /// As [`rigidity_matrix`](Self::rigidity_matrix).
-    pub fn elastic_rigidity_matrix(&self, q: &[f64]) -> Result<Mat<f64>> {
-        self.system.elastic_rigidity_matrix(q)
-    }
-
-    /// The damping matrix $C(q)$ of the supports and cylinders.
-    ///
-    /// # Errors
-    /// As [`rigidity_matrix`](Self::rigidity_matrix).
-    pub fn damping_matrix(&self, q: &[f64]) -> Result<Mat<f64>> {
-        self.system.damping_matrix(q)
-    }
-
-    /// Total potential energy $V(q)$ (gravity plus elastic), J.
-    ///
-    /// # Errors
-    /// As [`rigidity_matrix`](Self::rigidity_matrix).
-    pub fn potential(&self, q: &[f64]) -> Result<f64> {
-        self.system.potential(q)
-    }
-
-    /// Total mechanical energy $\tfrac12\dot q^\mathsf{T}A(q)\dot q + V(q)$, J (conserved by
-    /// the undamped machine).
-    ///
-    /// # Errors
-    /// Bad `q`, `qd`; element errors; [`Error::NonFinite`](crate::Error::NonFinite) naming
-    /// `energy` if it overflows.
-    pub fn energy(&self, q: &[f64], qd: &[f64]) -> Result<f64> {
-        check_finite_slice("qd", qd, self.dof())?;
-        let a = self.mass_matrix(q)?;
-        let mut t = 0.0;
-        for i in 0..self.dof() {
-            for j in 0..self.dof() {
-                t += 0.5 * qd[i] * a[(i, j)] * qd[j];
-            }
-        }
-        let e = t + self.potential(q)?;
-        check_finite_slice("energy", core::slice::from_ref(&e), 1)?;
-        Ok(e)
-    }
-
-    /// A workspace for [`acceleration`](Self::acceleration) (allocate once, reuse).
-    pub fn workspace(&self) -> SystemWorkspace {
-        self.system.workspace()
-    }
-
-    /// The accelerations $\ddot q$ of the whole machine (gravity, supports, cylinders, dampers)
-    /// at $(t, q, \dot q)$ into `qdd`. Allocates nothing.
-    ///
-    /// # Errors
-    /// Bad lengths or non-finite inputs; a cylinder driven out of its stroke.
-    pub fn acceleration(
-        &self,
-        ws: &mut SystemWorkspace,
-        t: f64,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &mut [f64],
-    ) -> Result<()> {
-        self.system.acceleration(ws, t, q, qd, qdd)
-    }
-
-    /// The linear model $M\ddot{\delta q} + C\dot{\delta q} + K\delta q = f$ about $(q, 0)$,
-    /// with $K$ the full or the elastic rigidity matrix.
-    ///
-    /// # Errors
-    /// As [`rigidity_matrix`](Self::rigidity_matrix).
-    pub fn linearize(&self, q: &[f64], choice: StiffnessChoice) -> Result<LinearModel> {
-        self.system.linearize(q, choice)
-    }
-
-    /// Undamped modes of $(A(q), B(q))$ with the full or the elastic rigidity matrix, the
-    /// coordinates named `z_c` … `gamma`.
-    ///
-    /// # Errors
-    /// As [`rigidity_matrix`](Self::rigidity_matrix); those of [`ModalAnalysis::undamped`].
-    pub fn modal_analysis(&self, q: &[f64], choice: StiffnessChoice) -> Result<ModalAnalysis> {
-        let a = self.mass_matrix(q)?;
-        let b = match choice {
-            StiffnessChoice::Full => self.rigidity_matrix(q)?,
-            StiffnessChoice::Elastic => self.elastic_rigidity_matrix(q)?,
-        };
-        ModalAnalysis::undamped(a.as_ref(), b.as_ref())?
-            .with_coordinate_names(&super::Coord::ALL.map(super::Coord::name))
-    }
-
-    /// Damped poles of $(A(q), C(q), B(q))$ (full $B$) and the stability verdict.
-    ///
-    /// # Errors
-    /// As [`modal_analysis`](Self::modal_analysis).
-    pub fn damped_modal_analysis(&self, q: &[f64]) -> Result<DampedModalAnalysis> {
-        let a = self.mass_matrix(q)?;
-        let c = self.damping_matrix(q)?;
-        let b = self.rigidity_matrix(q)?;
-        ModalAnalysis::damped(a.as_ref(), c.as_ref(), b.as_ref())
+    fn level_q(&self) -> &[f64] {
+        self.machine.level_q()
     }
 }
 

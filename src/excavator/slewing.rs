@@ -5,6 +5,7 @@ use super::build::build_slewing_chain;
 use super::Excavator;
 use crate::chain::SerialChain;
 use crate::error::{Error, Result};
+use crate::machine::Machine;
 use crate::system::MechanicalSystem;
 
 /// The coordinate index of the slew ψ in [`Excavator::slewing_system`].

@@ -8,6 +8,7 @@ use super::geometry::{seeded, to_mat};
 use super::model::{Configuration, ExcavatorModel, ParametricModel};
 use crate::error::Result;
 use crate::linalg::{cholesky_factor_in_place, cholesky_solve_in_place};
+use crate::machine::Machine;
 use crate::system::StiffnessChoice;
 
 /// The exact derivatives of $M = A(q)$ and $K = B(q)$ of `model` at `p` for every selected

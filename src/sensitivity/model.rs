@@ -3,6 +3,7 @@
 use super::difference::{DifferenceOptions, MatrixDerivative};
 use crate::error::{check_finite_slice, Error, Result};
 use crate::excavator::{Excavator, ExcavatorParams, Pose};
+use crate::machine::Machine;
 use crate::system::StiffnessChoice;
 use faer::Mat;
 

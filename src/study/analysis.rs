@@ -3,7 +3,8 @@
 
 use crate::chain::MultibodyChain;
 use crate::error::Result;
-use crate::excavator::{resonance_entries, Excavator};
+use crate::excavator::Excavator;
+use crate::machine::{resonance_entries, Machine};
 use crate::modal::{DampedEigen, DampedModalAnalysis, GeneralizedEigen, ModalAnalysis};
 use crate::system::{EquilibriumOptions, EquilibriumWorkspace, StiffnessChoice};
 use crate::vibration::{ResonanceReport, Weighting};
@@ -276,7 +277,7 @@ impl Worker {
                     (Some(m), StiffnessChoice::Full) => m,
                     _ => modal_into(seat_modes, gevd, a, full)?,
                 };
-                let entries = resonance_entries(modal);
+                let entries = resonance_entries(modal, |k| system.coordinate_name(k));
                 match item.seat.as_mut() {
                     Some(r) => r.fill(entries, band.weighting, band.band_hz)?,
                     None => {
