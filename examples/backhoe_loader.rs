@@ -17,8 +17,66 @@
 //! Output at the defaults (`cargo run --release --example backhoe_loader`; f in Hz):
 //!
 //! ```text
-//! FIGURES
+//! Backhoe loader, backhoe slewed 0.0°: 9 frames, 8 coordinates, 8070 kg, 10 elements
+//!
+//! Levelled on its tyres (loads at the level pose):
+//!   front_left      16.51 kN   20.9 %
+//!   front_right     16.51 kN   20.9 %
+//!   rear_left       23.06 kN   29.1 %
+//!   rear_right      23.06 kN   29.1 %
+//!   sum 79.140 kN = weight 79.140 kN
+//!
+//! static equilibrium after 3 iterations (residual 7.643e-9):
+//!   coordinate               q*        q* - q0
+//!   heave          -3.533106e-7   -3.533106e-7
+//!   roll           5.264147e-18   5.264147e-18
+//!   pitch           2.930714e-6    2.930714e-6
+//!   loader_arm     -6.003473e-1   -3.472870e-4
+//!   loader_bucket    5.994528e-1   -5.471847e-4
+//!   boom            4.980676e-1   -1.932397e-3
+//!   dipper          -1.600623e0   -6.225916e-4
+//!   bucket         -8.998495e-1    1.504507e-4
+//!
+//! mode  omega^2 [1/s2]   omega [rad/s]        f [Hz]  kind         dominant
+//!    1      4.848021e1          6.9628        1.1082  oscillatory  pitch
+//!    2      2.204609e2         14.8479        2.3631  oscillatory  heave
+//!    3      2.427392e2         15.5801        2.4796  oscillatory  roll
+//!    4      2.381870e3         48.8044        7.7675  oscillatory  dipper
+//!    5      5.400337e3         73.4870       11.6958  oscillatory  boom
+//!    6      1.125854e4        106.1063       16.8873  oscillatory  loader_arm
+//!    7      5.973229e4        244.4019       38.8978  oscillatory  loader_bucket
+//!    8      7.208095e4        268.4790       42.7298  oscillatory  bucket
+//!
+//! Damped poles: 1.11 Hz (3.2 %)  2.36 Hz (6.6 %)  2.47 Hz (7.3 %)  7.71 Hz (12.4 %)  11.58 Hz (16.4 %)  16.66 Hz (13.6 %)  37.08 Hz (30.1 %)  33.86 Hz (61.0 %)
+//!
+//! Natural frequencies against the 3-20 Hz band:
+//! mode                 f (Hz)  3-20 Hz       Wk
+//! 1 pitch               1.108       no   0.4834
+//! 2 heave               2.363       no   0.5981
+//! 3 roll                2.480       no   0.6255
+//! 4 dipper              7.767      yes   1.0403
+//! 5 boom               11.696      yes   0.9321
+//! 6 loader_arm         16.887      yes   0.7366
+//! 7 loader_bucket      38.898       no   0.3240
+//! 8 bucket             42.730       no   0.2927
+//!
+//! Seat acceleration per newton at the backhoe edge (chassis axes), resonance peaks:
+//!   x fore-aft  1.109 Hz (7.44e-4)  8.345 Hz (4.20e-4)  10.315 Hz (3.96e-4)  17.208 Hz (2.19e-4)
+//!   y lateral   none (the load acts in the plane of symmetry)
+//!   z vertical  1.104 Hz (1.06e-4)  2.374 Hz (4.83e-4)  8.492 Hz (6.44e-4)  11.046 Hz (6.91e-4)
+//!
+//! Digging resistance at the backhoe edge: Σ_k (2 kN/k) sin(2π k·1.2 Hz·t + 0.5 k²), k = 1..4; 40 s simulated (RK4 at 1600 Hz), the last 20 s evaluated:
+//!   seat axis   weighting   a_w m/s²        VDV    a_w (FRF)      gap
+//!   x fore-aft         Wd     0.4324     1.0094       0.4350   -0.59%
+//!   y lateral          Wd     0.0000     0.0000       0.0000        -
+//!   z vertical         Wk     0.2117     0.5135       0.2105   +0.58%
+//!   6 h a day: A(8) = 0.524 m/s² (X axis) -> above the exposure action value
 //! ```
+//!
+//! Three natural frequencies (the dipper, boom and loader-arm modes) lie in the 3–20 Hz band;
+//! the simulated seat exposure agrees with the frequency response's prediction to 0.6 %. The
+//! cylinder modes come out strongly damped (12–61 %) with the estimated cylinder damping of
+//! 1–2·10⁵ N·s/m; that value is the least certain of the estimates.
 
 use std::fmt::Write as _;
 use std::process::ExitCode;
@@ -156,9 +214,15 @@ fn run(o: &Options) -> Result<Summary, Box<dyn std::error::Error>> {
     let grid = log_frequency_grid(0.5, 50.0, 600)?;
     let sweep = frf.sweep(&grid)?;
     println!("Seat acceleration per newton at the backhoe edge (chassis axes), resonance peaks:");
+    let largest = sweep.vector_magnitude().into_iter().fold(0.0, f64::max);
     for (axis, name) in AXES.iter().enumerate() {
         let peaks = sweep.peaks(axis)?;
         let top = peaks.iter().map(|p| p.magnitude).fold(0.0, f64::max);
+        if top < 1e-12 * largest {
+            // The symmetric machine under a load in its plane of symmetry: rounding only.
+            println!("  {name:<11} none (the load acts in the plane of symmetry)");
+            continue;
+        }
         let mut line = String::new();
         for p in peaks.iter().filter(|p| p.magnitude >= 0.01 * top) {
             let i = p.index.unwrap_or(1).clamp(1, grid.len() - 2);

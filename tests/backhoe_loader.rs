@@ -125,33 +125,39 @@ fn edge_to_seat(bl: &BackhoeLoader, direction: Vec3, quantity: ResponseQuantity)
     }
 }
 
-/// The seat's receptance at 0 Hz is the static compliance: a constant force of 20 N at the
+/// The seat's receptance at 0 Hz is the static compliance: a constant 20 N force at the
 /// backhoe edge moves the nonlinear machine's static equilibrium, and the seat's displacement
-/// (chassis axes at q*) per newton equals G(0) to 1e-4 (the nonlinearity at 20 N is ~1e-5; the
-/// equilibria are exact to ~1e-12). Slewed 30°, so all three axes respond.
+/// (chassis axes at q*) per newton equals G(0) to 1e-4 of the largest axis. The static solve
+/// (∂V/∂q = 0) sees the force as a very long, very soft spring: 0.01 N/m from the edge to an
+/// anchor 10 km away along the force, stretched 2 km (its force changes by 1e-7 N over the
+/// edge's motion, its stiffness adds 1e-8 of the machine's). The nonlinearity at 20 N is ~1e-5,
+/// the equilibria are exact to ~1e-12. Slewed 30°, so all three axes respond.
 #[test]
 fn the_frf_at_zero_frequency_is_the_static_compliance() {
     let bl = backhoe_loader(30f64.to_radians()).unwrap();
     let q = bl.machine.static_equilibrium().unwrap();
     let dir = Vec3::new(0.6, -0.3, 0.74);
     let e = dir.scale(1.0 / dir.norm());
-    let f0 = 20.0;
+    let (f0, k_soft, reach) = (20.0, 0.01, 1e4);
     let mut frf = bl
         .machine
         .point_frf(&q, &edge_to_seat(&bl, dir, ResponseQuantity::Displacement))
         .unwrap();
     let mut g = [c64::new(0.0, 0.0); 3];
     frf.evaluate(0.0, &mut g).unwrap();
-    let loaded = bl
-        .machine
-        .with_point_force(
-            "test_force",
-            bl.backhoe_edge,
-            ForceLaw::Constant(e.scale(f0)),
-        )
-        .unwrap();
+    let chain = bl.machine.system().chain();
+    let (ef, ep) = (bl.backhoe_edge.frame, bl.backhoe_edge.point);
+    let anchor = world_point(chain, &q, ef, ep) + e.scale(reach);
+    let rope = PointSpring::new(
+        "rope",
+        Attachment::on_frame(ef, ep),
+        Attachment::ground(anchor),
+        k_soft,
+        reach - f0 / k_soft,
+    )
+    .unwrap();
+    let loaded = bl.machine.system().clone().with_element(rope).unwrap();
     let q_f = loaded.static_equilibrium(&q).unwrap().q;
-    let chain = loaded.chain();
     let mut ws = Workspace::new(chain);
     forward_kinematics(chain, &mut ws, &q).unwrap();
     let r = ws.world_t_frame(frames::CHASSIS).rotation;
@@ -259,7 +265,8 @@ fn the_seat_frf_matches_a_sinusoidal_simulation() {
                 .map(|p| p.in_frame_axes().acceleration.to_array()[axis])
                 .collect();
             let sim = amplitude(&ts, &ys, w);
-            let lin = gain * f0;
+            // F₀ sin ωt = Re(−i F₀ e^{iωt}): the complex amplitude is G·(−i F₀).
+            let lin = gain * c64::new(0.0, -f0);
             assert!(
                 (sim - lin).norm() < 1e-3 * scale,
                 "{f} Hz axis {axis}: simulated {sim} vs F0 G = {lin}"
