@@ -37,7 +37,7 @@
 //! - Linearized about $(q, \dot q = 0)$, a force $u(t)\,e$ at $p_F$ (world direction $e$) enters
 //!   as $b = J_{p_F}^\mathsf{T} e$ and the response at $p_S$ in axes $R$ is read through
 //!   $L = R^\mathsf{T} J_{p_S}$: $G(\mathrm{i}\omega) = (\mathrm{i}\omega)^r L\,(K - \omega^2 M +
-//!   \mathrm{i}\omega C)^{-1} b$ ([`point_frf`], [`FrfSolver`](crate::modal::FrfSolver)). At
+//!   \mathrm{i}\omega C)^{-1} b$ ([`point_frf`], [`FrfSolver`]). At
 //!   $\omega = 0$ the receptance is the static compliance $L K^{-1} b$.
 //! - The resonance report lists every oscillatory undamped natural frequency with its dominant
 //!   coordinate (largest kinetic-energy share) against the 3–20 Hz band of organ resonance and

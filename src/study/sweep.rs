@@ -30,12 +30,13 @@ pub struct SweepOptions {
     /// Start each item's equilibrium from its locked pose plus the previous item's sag
     /// $q^* - q_0$ within the chunk; the first item of a chunk, and an item after a failed one,
     /// start from the locked pose. Off by default: every item then starts from its locked pose,
-    /// as [`Excavator::static_equilibrium`] does, and its row equals the single-pose analysis
-    /// bit for bit. Where the locked cylinders hold the machine softly, several equilibria lie
-    /// near the pose and a warm start can reach another one (measured on the `pose_map`
-    /// example's 10 000 poses of the BTH-600: the sag exceeds 0.1 rad at 2 746 of them, and a
-    /// warm start changes the equilibrium of 87); it saves about a quarter of the time (fewer
-    /// Newton iterations: 0.23 s against 0.29–0.31 s for those poses on one thread).
+    /// as [`Machine::static_equilibrium`](crate::machine::Machine::static_equilibrium) does,
+    /// and its row equals the single-pose analysis bit for bit. Where the locked cylinders hold
+    /// the machine softly, several equilibria lie near the pose and a warm start can reach
+    /// another one (measured on the `pose_map` example's 10 000 poses of the BTH-600: the sag
+    /// exceeds 0.1 rad at 2 746 of them, and a warm start changes the equilibrium of 87); it
+    /// saves about a quarter of the time (fewer Newton iterations: 0.23 s against 0.29–0.31 s
+    /// for those poses on one thread).
     pub warm_start: bool,
 }
 
