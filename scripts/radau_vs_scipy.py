@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""scipy's Radau on the stiff problems of tests/radau5.rs: work counters and end states.
+"""scipy's Radau on the stiff problems of tests/ode/radau5.rs: work counters and end states.
 
 The independent reference for the counts of `ode::Radau5` (docs/validation.md, "Radau5 against
 scipy"). Same problems, same rtol/atol, same analytic Jacobians (the `jeval` of the IVP Test Set

@@ -1,5 +1,5 @@
 //! The backhoe loader of `examples/backhoe_loader.rs`, in one place for the example and
-//! `tests/backhoe_loader.rs`: an 8 t machine of the JCB 3CX class on four tyres, a branched
+//! `tests/machine/backhoe_loader.rs`: an 8 t machine of the JCB 3CX class on four tyres, a branched
 //! kinematic tree built through the public API alone.
 //!
 //! ```text

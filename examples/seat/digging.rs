@@ -1,5 +1,5 @@
 //! The seat under a periodic digging resistance, shared by the `operator_exposure` and `bth600`
-//! examples and `tests/bucket_linkage.rs`: the excavator's load for the machine layer's
+//! examples and `tests/system/bucket_linkage.rs`: the excavator's load for the machine layer's
 //! operator-exposure chain (`machine::seat_exposure`: the nonlinear simulation of the machine
 //! under it, and the seat's ISO 2631-1 weighted accelerations from the simulation and from the
 //! linear frequency response, Parseval over the harmonics, whose ratio is the nonlinearity's

@@ -47,7 +47,7 @@
 //!    (two nested levels). With the parameter's level beneath, the $\varepsilon_p$ parts are
 //!    $\partial A/\partial p$ and $\partial B/\partial p$, exact to rounding. These energies are
 //!    an algorithm independent of the crate's composite-rigid-body $A$ and element Hessians;
-//!    `tests/sensitivity_exact.rs` checks that they agree to 1e-12.
+//!    `tests/modal/sensitivity_exact.rs` checks that they agree to 1e-12.
 //! 3. **Equilibrium.** For [`Configuration::Equilibrium`] (and `EquilibriumOffset`) the
 //!    matrices are taken at $q^*(p)$, $\nabla V(q^*(p), p) = 0$, so by the implicit function
 //!    theorem

@@ -123,7 +123,7 @@ impl ItemAnalysis {
 /// One worker's reusable state: the equilibrium's and the eigen-solvers' buffers, the warm
 /// start (the last item's equilibrium sag $q^* - q_0$, reset at the start of every chunk) and
 /// the item under analysis, overwritten in place. Each item's row is a clone of that scratch,
-/// so an item allocates exactly the buffers of its row (`tests/study.rs` counts them).
+/// so an item allocates exactly the buffers of its row (`tests/machine/study.rs` counts them).
 pub(crate) struct Worker {
     equilibrium: EquilibriumWorkspace,
     undamped: GeneralizedEigen,

@@ -25,7 +25,7 @@
 //! | $W_j$ | 0.70 % | 0.27 % | 0.17 % |
 //! | $W_f$ (at 0.5 Hz) | 2.5 % | 0.98 % | 0.63 % |
 //!
-//! (test `digital_response_error_table` in `tests/vibration.rs`; at $f_s = 8 f_2$ it would be
+//! (test `digital_response_error_table` in `tests/modal/vibration.rs`; at $f_s = 8 f_2$ it would be
 //! 2.2 % for $W_k$).
 //! A rate below [`MIN_RATE_FACTOR`] $\times f_2$ (1 kHz for $W_k$ and $W_d$; the error then
 //! stays below 1 % up to 63 Hz) is refused with [`Error::InvalidSignal`]. The recommended rate

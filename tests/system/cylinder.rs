@@ -1,7 +1,7 @@
 //! The hydraulic cylinder: stiffness against a hand calculation, the joint stiffness
 //! `k (∂l/∂α)²`, and the errors for impossible lengths.
 
-mod system_common;
+use crate::system_common;
 use system_common as common;
 
 use excavator_dynamics::chain::{Joint, RigidBody, SerialChain};

@@ -1,6 +1,6 @@
 //! Property tests of the rigidity matrix over random states and random element layouts.
 
-mod system_common;
+use crate::system_common;
 use system_common as common;
 
 use excavator_dynamics::chain::SerialChain;

@@ -3,7 +3,7 @@
 //! between two points acts only on the coordinates between the points' frames, a support only on
 //! those of its frame and upstream.
 
-mod system_common;
+use crate::system_common;
 use system_common as common;
 
 use excavator_dynamics::chain::{MultibodyChain, SerialChain};

@@ -3,7 +3,7 @@
 //! against the elements evaluated one by one from the frame placements
 //! ([`Element::add_forces`]), and the errors the right-hand side reports.
 
-mod system_common;
+use crate::system_common;
 use system_common as common;
 
 use excavator_dynamics::chain::{Joint, MultibodyChain, RigidBody, SerialChain};

@@ -1,7 +1,7 @@
 //! The rigidity matrix B = ∂²V/∂q² against central differences and closed forms; static
 //! equilibrium; stability.
 
-mod system_common;
+use crate::system_common;
 use system_common as common;
 
 use excavator_dynamics::chain::{

@@ -2,7 +2,7 @@
 // Matrix tests index rows and columns of several arrays with one loop variable.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 
 use common::{spd, symmetric, Rng};
 use excavator_dynamics::dynamics::ChainDynamics;

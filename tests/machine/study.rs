@@ -304,7 +304,7 @@ fn bad_options_are_errors() {
 fn wk_weights_the_seat_band_fully() {
     // The claim in SEAT_BAND_HZ's documentation: W_k >= 0.96 throughout 4–8 Hz, while it
     // has fallen below 0.8 at 3 Hz (W_k itself is checked against ISO 8041's table in
-    // tests/vibration.rs).
+    // tests/modal/vibration.rs).
     for f in linspace(SEAT_BAND_HZ.0, SEAT_BAND_HZ.1, 41) {
         assert!(Weighting::Wk.magnitude(f) >= 0.96, "{f} Hz");
     }

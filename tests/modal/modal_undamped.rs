@@ -3,7 +3,7 @@
 // Matrix tests index rows and columns of several arrays with one loop variable.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 
 use common::{residual, spd, sym_norm, symmetric, with_spectrum, Rng};
 use excavator_dynamics::dynamics::ChainDynamics;

@@ -3,7 +3,7 @@
 //! balance dT/dt = q̇ᵀ(τ − g), conservation of T + V in a free simulation, and the energy
 //! assembly of A from body Jacobians.
 
-mod common;
+use crate::common;
 
 use common::{energy_assembly_mass_matrix, max_abs};
 use excavator_dynamics::chain::{MultibodyChain, SerialChain};
@@ -202,7 +202,7 @@ fn mass_matrix_equals_energy_assembly() {
     }
 }
 
-#[path = "support/uncached.rs"]
+#[path = "../support/uncached.rs"]
 mod uncached;
 use uncached::Uncached;
 

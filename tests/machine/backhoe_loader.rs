@@ -5,7 +5,7 @@
 //! under a sinusoidal force for the frequency response, and the relief pressure for the
 //! cylinders' sizing.
 
-#[path = "../examples/backhoe/model.rs"]
+#[path = "../../examples/backhoe/model.rs"]
 mod backhoe;
 
 use backhoe::{backhoe_loader, coords, frames, level_q, BackhoeLoader, GRAVITY};

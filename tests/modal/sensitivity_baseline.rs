@@ -9,7 +9,7 @@
 //!   elastic and the full stiffness, and at the paper's Table 1 state $q^* + \delta q$ (elastic);
 //! - `dM CASE NAME`, `dK CASE NAME` and 21 numbers: the upper triangle (column by column) of the
 //!   exact $\partial M/\partial p$, $\partial K/\partial p$ for the 16 parameters of
-//!   `tests/sensitivity_exact.rs`, at $q^*$ (elastic and full) and at the Table 1 state.
+//!   `tests/modal/sensitivity_exact.rs`, at $q^*$ (elastic and full) and at the Table 1 state.
 //!
 //! The numbers were written with `{:e}` (shortest round-trip form) by a program run on that
 //! commit. Tolerance: 1e-10 relative, the rounding of the derivatives themselves being ~1e-13
@@ -25,7 +25,7 @@ use excavator_dynamics::sensitivity::{
 use excavator_dynamics::system::StiffnessChoice;
 use std::collections::HashMap;
 
-const DATA: &str = include_str!("data/sensitivity/bth600_sensitivities.txt");
+const DATA: &str = include_str!("../data/sensitivity/bth600_sensitivities.txt");
 const TOL: f64 = 1e-10;
 
 /// The recorded rows `(kind, case, name) -> values`.

@@ -12,7 +12,7 @@
 //!   the loop's;
 //! - and the errors of bad input, each naming the loop.
 
-#[path = "support/four_bar_closed_form.rs"]
+#[path = "../support/four_bar_closed_form.rs"]
 mod closed_form;
 
 use closed_form::{Geometry, Lagrangian};

@@ -2,7 +2,7 @@
 //! the gravity gradient against the dynamics' g(q), a damped oscillator's logarithmic decrement,
 //! the energy decay of damped free motion, and the linear model.
 
-mod system_common;
+use crate::system_common;
 use system_common as common;
 
 use excavator_dynamics::chain::{Joint, RigidBody, SerialChain, STANDARD_GRAVITY as G};

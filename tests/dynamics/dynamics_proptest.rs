@@ -1,6 +1,6 @@
 //! Property tests over random chains and states, and garbage fed to every public entry point.
 
-mod common;
+use crate::common;
 
 use common::{energy_assembly_mass_matrix, max_abs, quadratic_form};
 use excavator_dynamics::chain::{Joint, KinematicTree, MultibodyChain, RigidBody, SerialChain};

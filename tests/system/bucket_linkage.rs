@@ -11,7 +11,7 @@ use excavator_dynamics::kinematics::forward_kinematics;
 use excavator_dynamics::prelude::*;
 use excavator_dynamics::spatial::Vec3;
 
-#[path = "../examples/seat/digging.rs"]
+#[path = "../../examples/seat/digging.rs"]
 mod digging;
 
 fn linkage_excavator() -> Excavator {
@@ -187,7 +187,7 @@ fn direct_lever_arm_is_the_pin_distance_gradient() {
 fn rigidity_matrix_with_the_linkage_equals_differences_of_the_gradient() {
     // B(q*) (elastic + gravity) against central differences of the analytic ∇V, h = 1e-6 in
     // each coordinate: truncation h² |∇V'''| and rounding 1e-16 |∇V| / h; the tolerance
-    // 1e-6 of the largest entry of B covers both (the same check as tests/system_properties.rs).
+    // 1e-6 of the largest entry of B covers both (the same check as tests/system/system_properties.rs).
     let ex = linkage_excavator();
     let q = ex.static_equilibrium().unwrap();
     let b = ex.rigidity_matrix(&q).unwrap();
@@ -408,7 +408,7 @@ fn bad_input_is_an_error_naming_the_linkage() {
 
 #[test]
 fn the_default_machine_keeps_the_direct_connection() {
-    // The paper comparison (Table 2, tests/modal_paper.rs) is made with the direct connection.
+    // The paper comparison (Table 2, tests/modal/modal_paper.rs) is made with the direct connection.
     let ex = Excavator::bth600();
     assert_eq!(ex.params().bucket_drive, BucketDrive::Direct);
     assert!(bucket_cylinder(&ex).linkage().is_none());
