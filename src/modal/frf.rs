@@ -3,9 +3,10 @@
 
 use super::input::check_finite_mat;
 use crate::error::{check_finite_slice, check_shape, Error, Result};
-use crate::linalg::{complex_lu_factor_in_place, complex_lu_solve_in_place};
 use crate::system::LinearModel;
-use faer::{c64, MatRef};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::{c64, MatMut, MatRef, Par};
 
 const TWO_PI: f64 = 2.0 * core::f64::consts::PI;
 
@@ -66,9 +67,13 @@ impl ResponseQuantity {
 /// frequency is $\omega_n\sqrt{1-\zeta^2}$, all within $\tfrac32\zeta^2\omega_n$ of each other.
 ///
 /// # Cost
-/// [`FrfSolver`] owns the complex dynamic-stiffness matrix, the pivots and the solution vector;
+/// [`FrfSolver`] owns the complex dynamic-stiffness matrix, the row permutation, the LU's
+/// scratch and the solution vector;
 /// [`FrfSolver::evaluate`] assembles $K - \omega^2 M + \mathrm{i}\omega C$, factors it by LU
-/// with partial pivoting ([`complex_lu_factor_in_place`]) and solves, allocating nothing.
+/// with partial pivoting (faer's in-place `lu::partial_pivoting`, its scratch owned by the
+/// solver) and solves, allocating nothing. A pivot $|u_{jj}|_1 \le n\varepsilon\max|a_{ik}|_1$
+/// ($|z|_1 = |\operatorname{Re} z| + |\operatorname{Im} z|$) is treated as zero: the matrix is
+/// numerically singular.
 ///
 /// # Example
 /// ```
@@ -98,8 +103,50 @@ pub struct FrfSolver {
     output: Vec<f64>,
     quantity: ResponseQuantity,
     dyn_stiffness: Vec<c64>,
-    pivots: Vec<usize>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
     x: Vec<c64>,
+    scratch: Scratch,
+}
+
+/// faer's scratch for the LU of an `n × n` complex matrix and a solve with one right-hand
+/// side, allocated once. A clone allocates a fresh buffer of the same size; two scratches
+/// compare equal (the content is meaningless between calls).
+struct Scratch {
+    req: StackReq,
+    mem: MemBuffer,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        let req = factor::lu_in_place_scratch::<usize, c64>(n, n, Par::Seq, Default::default())
+            .or(solve::solve_in_place_scratch::<usize, c64>(n, 1, Par::Seq));
+        Scratch {
+            req,
+            mem: MemBuffer::new(req),
+        }
+    }
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Self {
+        Scratch {
+            req: self.req,
+            mem: MemBuffer::new(self.req),
+        }
+    }
+}
+
+impl PartialEq for Scratch {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl core::fmt::Debug for Scratch {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Scratch").finish_non_exhaustive()
+    }
 }
 
 fn to_col_major(a: MatRef<'_, f64>) -> Vec<f64> {
@@ -167,8 +214,10 @@ impl FrfSolver {
             output: to_col_major(output),
             quantity,
             dyn_stiffness: vec![c64::new(0.0, 0.0); n * n],
-            pivots: vec![0; n],
+            perm: (0..n).collect(),
+            perm_inv: (0..n).collect(),
             x: vec![c64::new(0.0, 0.0); n],
+            scratch: Scratch::new(n),
         })
     }
 
@@ -226,25 +275,62 @@ impl FrfSolver {
         }
         let w = TWO_PI * f_hz;
         let w2 = w * w;
-        for (((a, &k), &m), &c) in self
+        let n = self.n;
+        const WHAT: &str = "dynamic stiffness K - w^2 M + i w C";
+        let mut scale = 0.0_f64;
+        for (index, (((a, &k), &m), &c)) in self
             .dyn_stiffness
             .iter_mut()
             .zip(&self.stiffness)
             .zip(&self.mass)
             .zip(&self.damping)
+            .enumerate()
         {
-            *a = c64::new(k - w2 * m, w * c);
+            let z = c64::new(k - w2 * m, w * c);
+            if !(z.re.is_finite() && z.im.is_finite()) {
+                return Err(Error::NonFinite {
+                    what: WHAT,
+                    index,
+                    value: if z.re.is_finite() { z.im } else { z.re },
+                });
+            }
+            scale = scale.max(z.re.abs() + z.im.abs());
+            *a = z;
         }
-        complex_lu_factor_in_place(
-            &mut self.dyn_stiffness,
-            self.n,
-            &mut self.pivots,
-            "dynamic stiffness K - w^2 M + i w C",
-        )?;
+        let (_, perm) = factor::lu_in_place(
+            MatMut::from_column_major_slice_mut(&mut self.dyn_stiffness, n, n),
+            &mut self.perm,
+            &mut self.perm_inv,
+            Par::Seq,
+            MemStack::new(&mut self.scratch.mem),
+            Default::default(),
+        );
+        // faer's LU does not test its pivots: a pivot at or below the rounding error of the
+        // elimination (Golub & Van Loan §3.3) means a numerically singular matrix.
+        let tiny = n as f64 * f64::EPSILON * scale;
+        for j in 0..n {
+            let u = self.dyn_stiffness[j + j * n];
+            let size = u.re.abs() + u.im.abs();
+            if size.is_nan() || size <= tiny {
+                return Err(Error::SingularMatrix {
+                    what: WHAT,
+                    index: j,
+                    pivot: size,
+                });
+            }
+        }
         for (x, &b) in self.x.iter_mut().zip(&self.input) {
             *x = c64::new(b, 0.0);
         }
-        complex_lu_solve_in_place(&self.dyn_stiffness, self.n, &self.pivots, &mut self.x)?;
+        let lu = MatRef::from_column_major_slice(&self.dyn_stiffness, n, n);
+        solve::solve_in_place(
+            lu,
+            lu,
+            perm,
+            MatMut::from_column_major_slice_mut(&mut self.x, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.scratch.mem),
+        );
         let factor = self.quantity.factor(w);
         for (i, y) in out.iter_mut().enumerate() {
             let mut s = c64::new(0.0, 0.0);
@@ -608,5 +694,61 @@ mod tests {
         assert!(check_grid(&[1.0, 1.0]).is_err());
         assert!(check_grid(&[]).is_err());
         assert!(check_grid(&[-1.0, 1.0]).is_err());
+    }
+
+    /// faer's LU in `evaluate`: the residual of $(K - \omega^2 M + i\omega C) X = b$ at
+    /// rounding on a non-symmetric 3 × 3 that needs row swaps (zero leading stiffness), a
+    /// clone solving the same, and a rank-deficient matrix refused with the failing column.
+    #[test]
+    fn faer_lu_residual_and_singular() {
+        let n = 3;
+        let m = faer::mat![[0.0, 1.0, 0.0], [1.0, 0.5, 0.0], [0.0, 0.0, 2.0]];
+        let c = faer::mat![[0.1, 0.0, 0.2], [0.0, 0.3, 0.0], [0.0, 0.1, 0.4]];
+        let k = faer::mat![[0.0, 3.0, 1.0], [2.0, 0.0, 1.0], [1.0, 1.0, 5.0]];
+        let l = faer::mat![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let b = [1.0, -2.0, 0.5];
+        let mut s = FrfSolver::new(
+            m.as_ref(),
+            c.as_ref(),
+            k.as_ref(),
+            &b,
+            l.as_ref(),
+            ResponseQuantity::Displacement,
+        )
+        .unwrap();
+        let f = 0.13;
+        let mut out = [c64::new(0.0, 0.0); 3];
+        s.evaluate(f, &mut out).unwrap();
+        let w = TWO_PI * f;
+        let (mut r, mut sa, mut sx) = (0.0_f64, 0.0_f64, 0.0_f64);
+        for i in 0..n {
+            let mut acc = c64::new(-b[i], 0.0);
+            for j in 0..n {
+                let a = c64::new(k[(i, j)] - w * w * m[(i, j)], w * c[(i, j)]);
+                acc += a * out[j];
+                sa = sa.max(a.norm());
+            }
+            r = r.max(acc.norm());
+            sx = sx.max(out[i].norm());
+        }
+        assert!(r <= 10.0 * f64::EPSILON * (sa * sx + 2.0), "residual {r}");
+        let mut twin = s.clone();
+        let mut out2 = [c64::new(0.0, 0.0); 3];
+        twin.evaluate(f, &mut out2).unwrap();
+        assert_eq!(out, out2);
+        // Third row = first + second: singular at every frequency for a static (f = 0) load.
+        let k = faer::mat![[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [5.0, 7.0, 9.0]];
+        let z = faer::Mat::<f64>::zeros(3, 3);
+        let mut s = FrfSolver::new(
+            m.as_ref(),
+            z.as_ref(),
+            k.as_ref(),
+            &b,
+            l.as_ref(),
+            ResponseQuantity::Displacement,
+        )
+        .unwrap();
+        let e = s.evaluate(0.0, &mut out).unwrap_err();
+        assert!(matches!(e, Error::SingularMatrix { index: 2, .. }), "{e}");
     }
 }
