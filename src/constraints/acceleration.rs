@@ -1,5 +1,12 @@
 //! Constrained accelerations and multipliers (range-space form of the Lagrange equations of the
 //! first kind).
+//!
+//! The factorizations of $A$ and of the Schur complement $\Phi_q A^{-1} \Phi_q^\mathsf{T}$ keep
+//! the hand-written Cholesky kernel (`linalg::cholesky_*`), where the crate's other Cholesky
+//! factorizations use faer's LLᵀ: this is the inner loop of the constrained dynamics (every
+//! right-hand side of a `ConstrainedOde`), which issue 17 lets keep its hand-written kernels,
+//! the kernel is 1.5× faster there at n = 6 (docs/performance.md), and the Schur complement's
+//! error needs the failing pivot's value, which faer's `LltError` does not report.
 
 use super::system::ConstrainedSystem;
 use super::workspace::ConstraintWorkspace;

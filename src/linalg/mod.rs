@@ -4,16 +4,20 @@
 //! unless a hand-written kernel on a hot path is at least 2× faster at the same accuracy;
 //! `benches/linalg.rs` measures each kernel here against faer's in-place routines, and
 //! docs/performance.md records the numbers and the decisions (the complex LU keeps the
-//! constraint projection, 2.2–2.5× faster at r ≤ 3; the Cholesky kernel, 1.5×, is due to go).
+//! constraint projection, 2.2–2.5× faster at r ≤ 3; the Cholesky kernel, 1.5×, keeps only the
+//! inner loop of the constrained dynamics, the other Cholesky factorizations go through faer's
+//! LLᵀ in place, `llt_factor`/`llt_solve`).
 
 mod cholesky;
 mod complex_lu;
+mod llt;
 mod ltdl;
 mod scale;
 pub(crate) mod topology;
 
 pub use cholesky::{cholesky_factor_in_place, cholesky_solve_in_place};
 pub use complex_lu::{complex_lu_factor_in_place, complex_lu_solve_in_place};
+pub(crate) use llt::{llt_factor, llt_factor_in_place, llt_scratch, llt_solve};
 pub(crate) use ltdl::{ltdl_factor_in_place, ltdl_solve_in_place};
 pub(crate) use scale::{exponent, norm2, scale_pow2, SumOfSquares};
 

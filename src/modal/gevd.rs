@@ -8,11 +8,16 @@
 //! so the eigenvalues are real (negative where $K$ is indefinite) and the vectors come out
 //! $M$-orthonormal, $V^\mathsf{T} M V = I$, $V^\mathsf{T} K V = \operatorname{diag}\lambda$.
 //! $C$ is diagonalized by faer's self-adjoint eigendecomposition (Householder
-//! tridiagonalization and implicit QR) on the workspace's preallocated scratch. The Cholesky
-//! factor, the reduction and the back substitution are hand-written loops on the workspace's
-//! buffers; re-measured for issue 17 they are only 1.05× faster than faer's low-level Cholesky
-//! and triangular solves at n = 6 (`benches/linalg.rs`), below the rule's 2×, so they are due
-//! to be replaced by faer (docs/performance.md).
+//! tridiagonalization and implicit QR) on the workspace's preallocated scratch, and so is the
+//! Cholesky factor of $M$ (faer's LLᵀ in place). The reduction and the back substitution are
+//! still hand-written loops on the workspace's buffers: faer's triangular solves are as fast
+//! (Cholesky, reduction and back substitution by hand gained 1.05× at n = 6 together,
+//! `benches/linalg.rs`, below the rule's 2×), but
+//! with them the finite-difference check of the exact eigenvalue sensitivities
+//! (`tests/sensitivity_exact.rs`, relative 1e-5, limited by the differences' rounding) reached
+//! 1.01e-5 on the gravity parameter (8.0e-6 with the hand-written Cholesky, 2.1e-6 with faer's
+//! and these loops), so that switch waits for a test whose tolerance is not at the edge of
+//! the differences' rounding (docs/performance.md).
 //! The crate's rule is faer unless a hand-written kernel is at least 2× faster on a hot path;
 //! a hand-written Householder + QL solver gained 1.9× at n = 6 (docs/performance.md), so the
 //! eigendecomposition is faer's.
@@ -51,7 +56,7 @@
 
 use super::input::{load_symmetric, SYMMETRY_TOLERANCE};
 use crate::error::{Error, Result};
-use crate::linalg::{cholesky_factor_in_place, exponent, scale_pow2, SumOfSquares};
+use crate::linalg::{exponent, llt_factor, llt_scratch, scale_pow2, SumOfSquares};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::{ColMut, MatMut, MatRef, Par};
@@ -126,7 +131,8 @@ impl GeneralizedEigen {
             ComputeEigenvectors::Yes,
             Par::Seq,
             Default::default(),
-        );
+        )
+        .or(llt_scratch(n));
         GeneralizedEigen {
             n,
             symmetry_tolerance: SYMMETRY_TOLERANCE,
@@ -190,7 +196,7 @@ impl GeneralizedEigen {
         load_symmetric("M", m, n, tol, &mut self.m)?;
         load_symmetric("K", k, n, tol, &mut self.k)?;
         self.balance();
-        cholesky(n, &self.ms, &mut self.l, &mut self.linv)?;
+        cholesky(n, &self.ms, &mut self.l, &mut self.linv, &mut self.mem)?;
         reduce(n, &self.l, &self.linv, &self.k, &mut self.c);
         let c = MatRef::from_column_major_slice(&self.c, n, n);
         let s = ColMut::from_slice_mut(&mut self.raw).as_diagonal_mut();
@@ -351,15 +357,20 @@ impl core::fmt::Debug for GeneralizedEigen {
 }
 
 /// Cholesky factorization $M = L L^\mathsf{T}$ of the symmetric `m` into the lower triangle of
-/// `l` (the crate's [`cholesky_factor_in_place`] kernel on a copy; the strict upper triangle of
-/// `l` is never read), and the reciprocals of its diagonal into `linv`.
+/// `l` (faer's LLᵀ in place on a copy, [`llt_factor`]; the strict upper triangle of `l` is never
+/// read), and the reciprocals of its diagonal into `linv`.
 ///
-/// Beyond the kernel's "pivot > 0", a pivot $l_{jj}^2$ that kept no more than $n\varepsilon$ of
+/// Beyond the factorization's "pivot > 0", a pivot $l_{jj}^2$ that kept no more than $n\varepsilon$ of
 /// its diagonal entry $m_{jj}$ is rejected: $M$ is singular (or indefinite) to working precision
 /// and the eigenvalues would be meaningless.
-fn cholesky(n: usize, m: &[f64], l: &mut [f64], linv: &mut [f64]) -> Result<()> {
-    l.copy_from_slice(m);
-    cholesky_factor_in_place(l, n, "M")?;
+fn cholesky(
+    n: usize,
+    m: &[f64],
+    l: &mut [f64],
+    linv: &mut [f64],
+    mem: &mut MemBuffer,
+) -> Result<()> {
+    llt_factor(m, l, n, "M", mem)?;
     let threshold = n.max(1) as f64 * f64::EPSILON;
     for j in 0..n {
         let d = l[j + j * n];

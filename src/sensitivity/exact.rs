@@ -6,10 +6,11 @@ use super::difference::MatrixDerivative;
 use super::geometry::{seeded, to_mat};
 use super::model::{Configuration, ExcavatorModel, ParametricModel};
 use crate::error::Result;
-use crate::linalg::{cholesky_factor_in_place, cholesky_solve_in_place};
+use crate::linalg::{llt_factor, llt_scratch, llt_solve};
 use crate::machine::Machine;
 use crate::spatial::Dual;
 use crate::system::StiffnessChoice;
+use faer::dyn_stack::MemBuffer;
 
 /// The exact derivatives of $M = A(q)$ and $K = B(q)$ of `model` at `p` for every selected
 /// parameter: the parameter's direction is seeded as the tangent of a [`Dual`] level below the
@@ -27,14 +28,16 @@ pub(crate) fn exact_matrix_derivatives(
 ) -> Result<Vec<MatrixDerivative>> {
     let ex = model.excavator_at(p)?;
     let params = ex.params().clone();
+    let mut mem = MemBuffer::new(llt_scratch(6));
     // The configuration, and for one that follows q*(p) the factor of B_full at q*.
     let (q, moving) = match model.configuration() {
         Configuration::Locked => (ex.locked_q(), None),
         Configuration::Equilibrium | Configuration::EquilibriumOffset(_) => {
             let q_star = ex.static_equilibrium()?;
             let b = ex.rigidity_matrix(&q_star)?;
-            let mut factor: Vec<f64> = (0..36).map(|i| b[(i % 6, i / 6)]).collect();
-            cholesky_factor_in_place(&mut factor, 6, "full rigidity matrix at q*")?;
+            let b: Vec<f64> = (0..36).map(|i| b[(i % 6, i / 6)]).collect();
+            let mut factor = vec![0.0; 36];
+            llt_factor(&b, &mut factor, 6, "full rigidity matrix at q*", &mut mem)?;
             let q_star: [f64; 6] = core::array::from_fn(|i| q_star[i]);
             let offset = match model.configuration() {
                 Configuration::EquilibriumOffset(dq) => *dq,
@@ -56,7 +59,7 @@ pub(crate) fn exact_matrix_derivatives(
             // ∂(∇V)/∂p at the fixed q*: the p-tangent of the gradient.
             let grad = g.gradient_t(&q_star.map(Dual::constant), StiffnessChoice::Full);
             let mut dq: Vec<f64> = grad.iter().map(|x| -x.eps).collect();
-            cholesky_solve_in_place(factor, 6, &mut dq)?;
+            llt_solve(factor, 6, &mut dq, &mut mem)?;
             for (x, d) in qd.iter_mut().zip(dq) {
                 x.eps = d;
             }

@@ -15,8 +15,8 @@ use super::potential::Parts;
 use super::{MechanicalSystem, SystemWorkspace};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite_slice, check_positive, Error, Result};
-use crate::linalg::{cholesky_factor_in_place, cholesky_solve_in_place};
-use faer::dyn_stack::{MemBuffer, MemStack};
+use crate::linalg::{llt_factor_in_place, llt_scratch, llt_solve};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::{ColMut, MatMut, MatRef, Par};
 
@@ -47,15 +47,16 @@ pub struct EquilibriumWorkspace {
     mem: MemBuffer,
 }
 
+/// faer's scratch of the Newton step: the Cholesky factorization and solve of $B$, or its
+/// eigendecomposition.
+fn scratch(n: usize) -> StackReq {
+    self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::Yes, Par::Seq, Default::default())
+        .or(llt_scratch(n))
+}
+
 impl EquilibriumWorkspace {
     fn new<C: MultibodyChain>(system: &MechanicalSystem<C>) -> Self {
         let n = system.dof();
-        let req = self_adjoint_evd_scratch::<f64>(
-            n,
-            ComputeEigenvectors::Yes,
-            Par::Seq,
-            Default::default(),
-        );
         EquilibriumWorkspace {
             system: system.workspace(),
             q: vec![0.0; n],
@@ -69,7 +70,7 @@ impl EquilibriumWorkspace {
             rigidity: vec![0.0; n * n],
             values: vec![0.0; n],
             vectors: vec![0.0; n * n],
-            mem: MemBuffer::new(req),
+            mem: MemBuffer::new(scratch(n)),
         }
     }
 
@@ -122,12 +123,7 @@ impl Clone for EquilibriumWorkspace {
             rigidity: self.rigidity.clone(),
             values: self.values.clone(),
             vectors: self.vectors.clone(),
-            mem: MemBuffer::new(self_adjoint_evd_scratch::<f64>(
-                self.q.len(),
-                ComputeEigenvectors::Yes,
-                Par::Seq,
-                Default::default(),
-            )),
+            mem: MemBuffer::new(scratch(self.q.len())),
         }
     }
 }
@@ -390,13 +386,13 @@ fn newton_step(
     mem: &mut MemBuffer,
 ) -> Result<bool> {
     factor.copy_from_slice(b);
-    let factored = cholesky_factor_in_place(factor, n, "rigidity matrix B").is_ok()
+    let factored = llt_factor_in_place(factor, n, mem)
         && (0..n).all(|j| factor[j + j * n].powi(2) > 1e-12 * b[j + j * n]);
     if factored {
         for (s, g) in step.iter_mut().zip(grad) {
             *s = -g;
         }
-        cholesky_solve_in_place(factor, n, step)?;
+        llt_solve(factor, n, step, mem)?;
         return Ok(true);
     }
     symmetric_eigen(n, b, values, Some(vectors), mem)?;

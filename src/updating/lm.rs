@@ -2,7 +2,8 @@
 //! problems (formulas in the [module documentation](super)).
 
 use crate::error::{check_finite_slice, check_positive, Error, Result};
-use crate::linalg::{cholesky_factor_in_place, cholesky_solve_in_place, dot};
+use crate::linalg::{dot, llt_factor_in_place, llt_scratch, llt_solve};
+use faer::dyn_stack::MemBuffer;
 use faer::Mat;
 
 /// A least-squares problem $\min_x \tfrac12\lVert r(x)\rVert^2$ with weighted residuals $r$.
@@ -229,6 +230,7 @@ pub fn levenberg_marquardt<P: LeastSquares + ?Sized>(
     let mut j = problem.jacobian(&x)?;
     let mut mu = -1.0;
     let mut nu = 2.0;
+    let mut mem = MemBuffer::new(llt_scratch(n));
     let mut rejected_invalid = 0;
     let mut iterations = 0;
     let mut termination = None;
@@ -267,8 +269,8 @@ pub fn levenberg_marquardt<P: LeastSquares + ?Sized>(
             // Marquardt's scaling with a floor so that a zero column is still damped.
             a[cj * nf + cj] += mu * h[jj * n + jj].max(1e-12 * hmax);
         }
-        let step_ok = cholesky_factor_in_place(&mut a, nf, "damped normal matrix").is_ok()
-            && cholesky_solve_in_place(&a, nf, &mut b).is_ok();
+        let step_ok = llt_factor_in_place(&mut a, nf, &mut mem)
+            && llt_solve(&a, nf, &mut b, &mut mem).is_ok();
         if !step_ok {
             mu *= nu;
             nu *= 2.0;
@@ -421,7 +423,8 @@ fn condition_and_covariance(
         1.0
     };
     let mut l = h.to_vec();
-    if cholesky_factor_in_place(&mut l, n, "JᵀJ").is_err() {
+    let mut mem = MemBuffer::new(llt_scratch(n));
+    if !llt_factor_in_place(&mut l, n, &mut mem) {
         return (condition, None);
     }
     let mut cov = Mat::<f64>::zeros(n, n);
@@ -429,7 +432,7 @@ fn condition_and_covariance(
     for c in 0..n {
         e.iter_mut().for_each(|v| *v = 0.0);
         e[c] = 1.0;
-        if cholesky_solve_in_place(&l, n, &mut e).is_err() {
+        if llt_solve(&l, n, &mut e, &mut mem).is_err() {
             return (condition, None);
         }
         for r in 0..n {
