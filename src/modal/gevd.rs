@@ -14,7 +14,7 @@
 //! (Cholesky, reduction and back substitution by hand gained 1.05× at n = 6 together,
 //! `benches/linalg.rs`, below the rule's 2×), but
 //! with them the finite-difference check of the exact eigenvalue sensitivities
-//! (`tests/sensitivity_exact.rs`, relative 1e-5, limited by the differences' rounding) reached
+//! (`tests/modal/sensitivity_exact.rs`, relative 1e-5, limited by the differences' rounding) reached
 //! 1.01e-5 on the gravity parameter (8.0e-6 with the hand-written Cholesky, 2.1e-6 with faer's
 //! and these loops), so that switch waits for a test whose tolerance is not at the edge of
 //! the differences' rounding (docs/performance.md).
