@@ -34,16 +34,9 @@ pub(crate) fn llt_factor(
     check_len("matrix to factor (n*n entries)", a.len(), n * n)?;
     check_len("Cholesky factor (n*n entries)", l.len(), n * n)?;
     l.copy_from_slice(a);
-    let result = factor::cholesky_in_place(
-        MatMut::from_column_major_slice_mut(l, n, n),
-        Default::default(),
-        Par::Seq,
-        MemStack::new(mem),
-        Default::default(),
-    );
-    match result {
-        Ok(_) => Ok(()),
-        Err(factor::LltError::NonPositivePivot { index }) => {
+    match faer_llt(l, n, mem) {
+        Ok(()) => Ok(()),
+        Err(index) => {
             l.copy_from_slice(a);
             cholesky_factor_in_place(l, n, what)?;
             // The two factorizations disagree only at the margin: report faer's index.
@@ -56,11 +49,8 @@ pub(crate) fn llt_factor(
     }
 }
 
-/// Factors the column-major `n × n` matrix `l` (`n·n` entries) in place; `false` if it is not
-/// positive definite (a pivot not positive and finite; then `l` is partly overwritten), for
-/// callers that take another path then and need no error. Allocates nothing.
-pub(crate) fn llt_factor_in_place(l: &mut [f64], n: usize, mem: &mut MemBuffer) -> bool {
-    debug_assert_eq!(l.len(), n * n);
+/// faer's factorization of `l` in place; `Err(index)` of the first pivot that is not positive.
+fn faer_llt(l: &mut [f64], n: usize, mem: &mut MemBuffer) -> core::result::Result<(), usize> {
     factor::cholesky_in_place(
         MatMut::from_column_major_slice_mut(l, n, n),
         Default::default(),
@@ -68,7 +58,16 @@ pub(crate) fn llt_factor_in_place(l: &mut [f64], n: usize, mem: &mut MemBuffer) 
         MemStack::new(mem),
         Default::default(),
     )
-    .is_ok()
+    .map(|_| ())
+    .map_err(|factor::LltError::NonPositivePivot { index }| index)
+}
+
+/// Factors the column-major `n × n` matrix `l` (`n·n` entries) in place; `false` if it is not
+/// positive definite (a pivot not positive and finite; then `l` is partly overwritten), for
+/// callers that take another path then and need no error. Allocates nothing.
+pub(crate) fn llt_factor_in_place(l: &mut [f64], n: usize, mem: &mut MemBuffer) -> bool {
+    debug_assert_eq!(l.len(), n * n);
+    faer_llt(l, n, mem).is_ok()
 }
 
 /// Solves $L L^\mathsf{T} x = b$ in place (`b` becomes `x`), `l` from [`llt_factor`].
