@@ -30,12 +30,12 @@ pub use segment::Segment;
 pub use serial::{SerialChain, SerialChainBuilder};
 pub use tree::{JointLimits, KinematicTree, KinematicTreeBuilder, Mimic};
 
-use crate::spatial::{Transform, Vec3};
+use crate::spatial::{Scalar, Transform, Vec3};
 
 /// The segment of each frame of `chain`: the coordinate of the nearest moving joint at or above
 /// the frame (`None` if every joint from the world to the frame is fixed). Points of frames
 /// with the same segment move together.
-pub(crate) fn segments_of_frames<C: MultibodyChain + ?Sized>(chain: &C) -> Vec<Option<usize>> {
+pub(crate) fn segments_of_frames<T: Scalar, C: MultibodyChain<T> + ?Sized>(chain: &C) -> Vec<Option<usize>> {
     let mut out: Vec<Option<usize>> = Vec::with_capacity(chain.n_frames());
     for i in 0..chain.n_frames() {
         let s = chain
@@ -58,7 +58,16 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 /// extension traits implemented for every chain,
 /// [`ChainDynamics`](crate::dynamics::ChainDynamics) and [`ToUrdf`](crate::urdf::ToUrdf), both
 /// in the prelude.
-pub trait MultibodyChain {
+///
+/// **The scalar.** The numbers of the description (placements, bodies, gravity) are of the
+/// scalar `T`, `f64` by default. A chain over [`Dual`](crate::spatial::Dual) numbers carries
+/// the derivatives of its numbers with respect to a parameter: the generic algorithms
+/// ([`frame_transforms`](crate::kinematics::frame_transforms),
+/// [`Segment::of_chain`], [`segments_mass_matrix`](crate::dynamics::segments_mass_matrix))
+/// run on it unchanged, which is how [`sensitivity`](crate::sensitivity) differentiates a
+/// model exactly. The inner-loop algorithms (the [`Workspace`](crate::workspace::Workspace)
+/// ones) take `f64` chains: a plain `C: MultibodyChain` bound means `MultibodyChain<f64>`.
+pub trait MultibodyChain<T: Scalar = f64> {
     /// Number of frames (moving and fixed joints).
     fn n_frames(&self) -> usize;
 
@@ -77,14 +86,14 @@ pub trait MultibodyChain {
 
     /// The fixed placement of joint `i` in its parent frame [`parent(i)`](Self::parent) (the
     /// world for `None`), before the joint's own motion.
-    fn parent_t_joint(&self, i: usize) -> &Transform;
+    fn parent_t_joint(&self, i: usize) -> &Transform<T>;
 
     /// The rigid body carried by frame `i` (after the joint's motion), in frame `i`.
-    fn body(&self, i: usize) -> &RigidBody;
+    fn body(&self, i: usize) -> &RigidBody<T>;
 
     /// Gravity acceleration in world axes, m/s². Default: `(0, 0, +9.80665)` (z down).
-    fn gravity(&self) -> Vec3 {
-        Vec3::new(0.0, 0.0, STANDARD_GRAVITY)
+    fn gravity(&self) -> Vec3<T> {
+        Vec3::new(T::zero(), T::zero(), T::from_f64(STANDARD_GRAVITY))
     }
 
     /// Number of generalized coordinates (moving joints).
@@ -181,7 +190,7 @@ pub trait MultibodyChain {
     /// ([`Segment::of_chain`]) into the workspace on every call. [`SerialChain`] returns the
     /// segments it assembled once when built; chains that store their frames should do the same.
     /// A slice whose length is not `dof()` is ignored.
-    fn segments(&self) -> Option<&[Segment]> {
+    fn segments(&self) -> Option<&[Segment<T>]> {
         None
     }
 
@@ -197,8 +206,8 @@ pub trait MultibodyChain {
     }
 
     /// Total mass of all bodies, kg.
-    fn total_mass(&self) -> f64 {
-        (0..self.n_frames()).map(|i| self.body(i).mass).sum()
+    fn total_mass(&self) -> T {
+        (0..self.n_frames()).fold(T::zero(), |m, i| m + self.body(i).mass)
     }
 
     /// The machine's name (the `<robot name>` of its URDF export). Default: `"chain"`.

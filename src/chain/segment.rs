@@ -127,13 +127,13 @@ impl<T: Scalar> Segment<T> {
     }
 }
 
-impl Segment {
+impl<T: Scalar> Segment<T> {
     /// Coordinate `k`'s segment of `chain`, assembled from its frames: the offsets of the fixed
     /// frames on the path from the parent segment multiplied into its own, the bodies of the
     /// fixed frames below it (reached through fixed joints only) combined with its own
     /// ([`RigidBody::combined`]). A massless, motionless segment if `k ≥ chain.dof()`.
     /// Allocates nothing.
-    pub fn of_chain<C: MultibodyChain + ?Sized>(chain: &C, k: usize) -> Self {
+    pub fn of_chain<C: MultibodyChain<T> + ?Sized>(chain: &C, k: usize) -> Self {
         let Some(first) = chain.frame_of_coordinate(k) else {
             return Segment::new(Transform::identity(), Joint::fixed(), RigidBody::massless());
         };
@@ -166,7 +166,11 @@ impl Segment {
 
 /// The placement of frame `i` in frame `top` if the path from `i` up to `top` crosses fixed
 /// joints only (`i`'s own included), `None` otherwise.
-fn fixed_path<C: MultibodyChain + ?Sized>(chain: &C, top: usize, i: usize) -> Option<Transform> {
+fn fixed_path<T: Scalar, C: MultibodyChain<T> + ?Sized>(
+    chain: &C,
+    top: usize,
+    i: usize,
+) -> Option<Transform<T>> {
     let mut t = *chain.parent_t_joint(i);
     let mut up = chain.parent(i);
     loop {

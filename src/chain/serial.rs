@@ -3,11 +3,12 @@
 
 use super::{Joint, KinematicTree, KinematicTreeBuilder, MultibodyChain, RigidBody, Segment};
 use crate::error::Result;
-use crate::spatial::{Transform, Vec3};
+use crate::spatial::{Scalar, Transform, Vec3};
 
 /// A serial chain: a [`KinematicTree`] in which frame `i`'s parent is frame `i − 1` (the world
 /// for frame 0). A thin wrapper: the data and every query are the tree's (it dereferences to
-/// it); the wrapper only guarantees the shape. Build with [`SerialChain::builder`].
+/// it); the wrapper only guarantees the shape. Build with [`SerialChain::builder`]. Its numbers
+/// are of the scalar `T`, as the tree's.
 ///
 /// ```
 /// use excavator_dynamics::prelude::*;
@@ -22,60 +23,69 @@ use crate::spatial::{Transform, Vec3};
 /// # Ok::<(), excavator_dynamics::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-pub struct SerialChain {
-    tree: KinematicTree,
+pub struct SerialChain<T: Scalar = f64> {
+    tree: KinematicTree<T>,
 }
 
 impl SerialChain {
-    /// A builder with no frames and standard gravity `(0, 0, 9.80665)`.
+    /// A builder of an `f64` chain with no frames and standard gravity `(0, 0, 9.80665)`
+    /// (another scalar: [`SerialChainBuilder::new`]).
     pub fn builder() -> SerialChainBuilder {
-        SerialChainBuilder {
-            tree: KinematicTree::builder(),
-        }
+        SerialChainBuilder::new()
     }
+}
+
+impl<T: Scalar> SerialChain<T> {
 
     /// A copy with the body of frame `i` replaced (validated).
     ///
     /// # Errors
     /// `i` out of range or an unphysical body.
-    pub fn with_body(&self, i: usize, body: RigidBody) -> Result<Self> {
+    pub fn with_body(&self, i: usize, body: RigidBody<T>) -> Result<Self> {
         Ok(SerialChain {
             tree: self.tree.with_body(i, body)?,
         })
     }
 
+    /// The same chain with `f` applied to every number ([`KinematicTree::map`]).
+    pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> SerialChain<U> {
+        SerialChain {
+            tree: self.tree.map(f),
+        }
+    }
+
     /// The tree inside, to change its frames' values in place (`KinematicTree::set_frames`
     /// keeps the structure, so the chain stays serial).
-    pub(crate) fn tree_mut(&mut self) -> &mut KinematicTree {
+    pub(crate) fn tree_mut(&mut self) -> &mut KinematicTree<T> {
         &mut self.tree
     }
 
     /// The chain as the tree it is.
-    pub fn as_tree(&self) -> &KinematicTree {
+    pub fn as_tree(&self) -> &KinematicTree<T> {
         &self.tree
     }
 
     /// The chain as the tree it is (by value).
-    pub fn into_tree(self) -> KinematicTree {
+    pub fn into_tree(self) -> KinematicTree<T> {
         self.tree
     }
 }
 
-impl core::ops::Deref for SerialChain {
-    type Target = KinematicTree;
-    fn deref(&self) -> &KinematicTree {
+impl<T: Scalar> core::ops::Deref for SerialChain<T> {
+    type Target = KinematicTree<T>;
+    fn deref(&self) -> &KinematicTree<T> {
         &self.tree
     }
 }
 
-impl From<SerialChain> for KinematicTree {
-    fn from(c: SerialChain) -> Self {
+impl<T: Scalar> From<SerialChain<T>> for KinematicTree<T> {
+    fn from(c: SerialChain<T>) -> Self {
         c.tree
     }
 }
 
 /// Every query answered by the tree.
-impl MultibodyChain for SerialChain {
+impl<T: Scalar> MultibodyChain<T> for SerialChain<T> {
     #[inline]
     fn n_frames(&self) -> usize {
         self.tree.n_frames()
@@ -93,11 +103,11 @@ impl MultibodyChain for SerialChain {
         self.tree.joint(i)
     }
     #[inline]
-    fn parent_t_joint(&self, i: usize) -> &Transform {
+    fn parent_t_joint(&self, i: usize) -> &Transform<T> {
         self.tree.parent_t_joint(i)
     }
     #[inline]
-    fn body(&self, i: usize) -> &RigidBody {
+    fn body(&self, i: usize) -> &RigidBody<T> {
         self.tree.body(i)
     }
     #[inline]
@@ -105,11 +115,11 @@ impl MultibodyChain for SerialChain {
         self.tree.offset_is_translation(i)
     }
     #[inline]
-    fn gravity(&self) -> Vec3 {
+    fn gravity(&self) -> Vec3<T> {
         self.tree.gravity()
     }
     #[inline]
-    fn segments(&self) -> Option<&[Segment]> {
+    fn segments(&self) -> Option<&[Segment<T>]> {
         self.tree.segments()
     }
     #[inline]
@@ -129,19 +139,32 @@ impl MultibodyChain for SerialChain {
 /// Builds a [`SerialChain`] frame by frame, each the child of the one before;
 /// [`build`](Self::build) validates.
 #[derive(Debug, Clone)]
-pub struct SerialChainBuilder {
-    tree: KinematicTreeBuilder,
+pub struct SerialChainBuilder<T: Scalar = f64> {
+    tree: KinematicTreeBuilder<T>,
 }
 
-impl SerialChainBuilder {
+impl<T: Scalar> Default for SerialChainBuilder<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Scalar> SerialChainBuilder<T> {
+    /// A builder with no frames and standard gravity, in the scalar `T`.
+    pub fn new() -> Self {
+        SerialChainBuilder {
+            tree: KinematicTreeBuilder::new(),
+        }
+    }
+
     /// Appends a frame: its name, the fixed placement of its joint in the previous frame (the
     /// world for the first), the joint, and the body the frame carries.
     pub fn frame(
         self,
         name: impl Into<String>,
-        parent_t_joint: Transform,
+        parent_t_joint: Transform<T>,
         joint: Joint,
-        body: RigidBody,
+        body: RigidBody<T>,
     ) -> Self {
         SerialChainBuilder {
             tree: self.tree.frame(name, parent_t_joint, joint, body),
@@ -149,7 +172,7 @@ impl SerialChainBuilder {
     }
 
     /// Sets the gravity acceleration in world axes, m/s².
-    pub fn gravity(self, g: Vec3) -> Self {
+    pub fn gravity(self, g: Vec3<T>) -> Self {
         SerialChainBuilder {
             tree: self.tree.gravity(g),
         }
@@ -159,7 +182,7 @@ impl SerialChainBuilder {
     ///
     /// # Errors
     /// As [`KinematicTreeBuilder::build`].
-    pub fn build(self) -> Result<SerialChain> {
+    pub fn build(self) -> Result<SerialChain<T>> {
         Ok(SerialChain {
             tree: self.tree.build()?,
         })

@@ -3,17 +3,17 @@
 
 use super::{Joint, JointKind, MultibodyChain, RigidBody, Segment};
 use crate::error::{Error, Result};
-use crate::spatial::{Mat3, Transform, Vec3};
+use crate::spatial::{Mat3, Scalar, Transform, Vec3};
 
 #[derive(Debug, Clone, PartialEq)]
-struct Frame {
+struct Frame<T = f64> {
     name: String,
     parent: Option<usize>,
-    parent_t_joint: Transform,
+    parent_t_joint: Transform<T>,
     /// `parent_t_joint.rotation.is_identity_bits()`, set by `build` (after any projection).
     offset_is_translation: bool,
     joint: Joint,
-    body: RigidBody,
+    body: RigidBody<T>,
     limits: Option<JointLimits>,
     mimic: Option<Mimic>,
 }
@@ -22,9 +22,16 @@ struct Frame {
 /// [`KinematicTreeBuilder::build`] (finite, a proper rotation within 1e-9), with whether it is a
 /// pure translation: a rotation accepted but not orthonormal to rounding is replaced by the
 /// nearest rotation; one orthonormal to rounding (every identity, every rotation built from one
-/// angle) is kept bit for bit, so the placements are rigid motions.
-fn checked_placement(i: usize, parent_t_joint: Transform) -> Result<(Transform, bool)> {
-    let defect = validate_transform(format_args!("frames[{i}].parent_t_joint"), &parent_t_joint)?;
+/// angle) is kept bit for bit, so the placements are rigid motions. A dual placement is checked
+/// on its values; its projection is the same formula in the dual numbers.
+fn checked_placement<T: Scalar>(
+    i: usize,
+    parent_t_joint: Transform<T>,
+) -> Result<(Transform<T>, bool)> {
+    let defect = validate_transform(
+        format_args!("frames[{i}].parent_t_joint"),
+        &parent_t_joint.map(T::value),
+    )?;
     let mut t = parent_t_joint;
     if defect > 8.0 * f64::EPSILON {
         t.rotation = nearest_rotation(&parent_t_joint.rotation);
@@ -77,6 +84,10 @@ pub struct Mimic {
 /// Frames are numbered parents before children; coordinates follow the moving frames in that
 /// order. [`SerialChain`](super::SerialChain) is the tree whose parents are `i − 1`.
 ///
+/// The numbers are of the scalar `T` (`f64` by default; a tree over
+/// [`Dual`](crate::spatial::Dual) numbers carries their derivatives with respect to a parameter,
+/// see [`MultibodyChain`]), validated on their values.
+///
 /// ```
 /// use excavator_dynamics::prelude::*;
 /// use excavator_dynamics::spatial::{Transform, Vec3};
@@ -97,31 +108,32 @@ pub struct Mimic {
 /// # Ok::<(), excavator_dynamics::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-pub struct KinematicTree {
-    frames: Vec<Frame>,
-    gravity: Vec3,
+pub struct KinematicTree<T: Scalar = f64> {
+    frames: Vec<Frame<T>>,
+    gravity: Vec3<T>,
     dof: usize,
     coordinate: Vec<Option<usize>>,
     frame_of_coordinate: Vec<usize>,
     /// Each coordinate's segment ([`MultibodyChain::segments`]), assembled once.
-    segments: Vec<Segment>,
+    segments: Vec<Segment<T>>,
 }
 
 impl KinematicTree {
-    /// A builder with no frames and standard gravity `(0, 0, 9.80665)` (the crate's z-down
-    /// world; an imported URDF tree sets `(0, 0, −9.80665)`).
+    /// A builder of an `f64` tree with no frames and standard gravity `(0, 0, 9.80665)` (the
+    /// crate's z-down world; an imported URDF tree sets `(0, 0, −9.80665)`). A tree over another
+    /// scalar starts from [`KinematicTreeBuilder::new`].
     pub fn builder() -> KinematicTreeBuilder {
-        KinematicTreeBuilder {
-            frames: Vec::new(),
-            gravity: Vec3::new(0.0, 0.0, super::STANDARD_GRAVITY),
-        }
+        KinematicTreeBuilder::new()
     }
+}
+
+impl<T: Scalar> KinematicTree<T> {
 
     /// A copy with the body of frame `i` replaced (validated).
     ///
     /// # Errors
     /// `i` out of range or an unphysical body.
-    pub fn with_body(&self, i: usize, body: RigidBody) -> Result<Self> {
+    pub fn with_body(&self, i: usize, body: RigidBody<T>) -> Result<Self> {
         if i >= self.frames.len() {
             return Err(Error::DimensionMismatch {
                 what: "frame index",
@@ -139,7 +151,7 @@ impl KinematicTree {
     /// The same tree under another gravity acceleration (world axes, m/s²). A non-finite
     /// component makes every dynamics result non-finite, which the algorithms report as
     /// [`Error::NonFinite`].
-    pub fn with_gravity(mut self, gravity: Vec3) -> Self {
+    pub fn with_gravity(mut self, gravity: Vec3<T>) -> Self {
         self.gravity = gravity;
         self
     }
@@ -168,7 +180,7 @@ impl KinematicTree {
     /// nothing; on error the tree is unchanged.
     pub(crate) fn set_frames<const N: usize>(
         &mut self,
-        changes: [(usize, Transform, RigidBody); N],
+        changes: [(usize, Transform<T>, RigidBody<T>); N],
     ) -> Result<()> {
         let mut placements = [(Transform::identity(), true); N];
         for ((i, t, body), slot) in changes.iter().zip(&mut placements) {
@@ -192,6 +204,37 @@ impl KinematicTree {
         Ok(())
     }
 
+    /// The same tree with `f` applied to every number of its description (placements, bodies,
+    /// gravity): to lift an `f64` tree into [`Dual`](crate::spatial::Dual) numbers
+    /// (`tree.map(Dual::constant)`), or to take the values of a dual tree (`tree.map(Scalar::value)`).
+    /// Not validated again: `f` is meant to keep the values.
+    pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> KinematicTree<U> {
+        let frames = self
+            .frames
+            .iter()
+            .map(|fr| Frame {
+                name: fr.name.clone(),
+                parent: fr.parent,
+                parent_t_joint: fr.parent_t_joint.map(&f),
+                offset_is_translation: fr.offset_is_translation,
+                joint: fr.joint,
+                body: fr.body.map(&f),
+                limits: fr.limits,
+                mimic: fr.mimic.clone(),
+            })
+            .collect();
+        let mut tree = KinematicTree {
+            frames,
+            gravity: self.gravity.map(&f),
+            dof: self.dof,
+            coordinate: self.coordinate.clone(),
+            frame_of_coordinate: self.frame_of_coordinate.clone(),
+            segments: Vec::new(),
+        };
+        tree.combine_segments();
+        tree
+    }
+
     /// Reassembles the stored segments from the frames (in place).
     fn combine_segments(&mut self) {
         self.segments
@@ -203,7 +246,7 @@ impl KinematicTree {
     }
 }
 
-impl MultibodyChain for KinematicTree {
+impl<T: Scalar> MultibodyChain<T> for KinematicTree<T> {
     #[inline]
     fn n_frames(&self) -> usize {
         self.frames.len()
@@ -221,11 +264,11 @@ impl MultibodyChain for KinematicTree {
         &self.frames[i].joint
     }
     #[inline]
-    fn parent_t_joint(&self, i: usize) -> &Transform {
+    fn parent_t_joint(&self, i: usize) -> &Transform<T> {
         &self.frames[i].parent_t_joint
     }
     #[inline]
-    fn body(&self, i: usize) -> &RigidBody {
+    fn body(&self, i: usize) -> &RigidBody<T> {
         &self.frames[i].body
     }
     #[inline]
@@ -233,11 +276,11 @@ impl MultibodyChain for KinematicTree {
         self.frames[i].offset_is_translation
     }
     #[inline]
-    fn gravity(&self) -> Vec3 {
+    fn gravity(&self) -> Vec3<T> {
         self.gravity
     }
     #[inline]
-    fn segments(&self) -> Option<&[Segment]> {
+    fn segments(&self) -> Option<&[Segment<T>]> {
         Some(&self.segments)
     }
     #[inline]
@@ -256,21 +299,36 @@ impl MultibodyChain for KinematicTree {
 
 /// Builds a [`KinematicTree`] frame by frame, parents first; [`build`](Self::build) validates.
 #[derive(Debug, Clone)]
-pub struct KinematicTreeBuilder {
-    frames: Vec<Frame>,
-    gravity: Vec3,
+pub struct KinematicTreeBuilder<T: Scalar = f64> {
+    frames: Vec<Frame<T>>,
+    gravity: Vec3<T>,
 }
 
-impl KinematicTreeBuilder {
+impl<T: Scalar> Default for KinematicTreeBuilder<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Scalar> KinematicTreeBuilder<T> {
+    /// A builder with no frames and standard gravity `(0, 0, 9.80665)`, in the scalar `T`
+    /// ([`KinematicTree::builder`] for `f64`).
+    pub fn new() -> Self {
+        KinematicTreeBuilder {
+            frames: Vec::new(),
+            gravity: Vec3::new(T::zero(), T::zero(), T::from_f64(super::STANDARD_GRAVITY)),
+        }
+    }
+
     /// Appends a frame as a child of the frame added last (of the world for the first): its
     /// name, the fixed placement of its joint in the parent frame, the joint, and the body the
     /// frame carries. A serial chain is built from this call alone.
     pub fn frame(
         self,
         name: impl Into<String>,
-        parent_t_joint: Transform,
+        parent_t_joint: Transform<T>,
         joint: Joint,
-        body: RigidBody,
+        body: RigidBody<T>,
     ) -> Self {
         let parent = self.frames.len().checked_sub(1);
         self.frame_under(parent, name, parent_t_joint, joint, body)
@@ -282,9 +340,9 @@ impl KinematicTreeBuilder {
         mut self,
         parent: Option<usize>,
         name: impl Into<String>,
-        parent_t_joint: Transform,
+        parent_t_joint: Transform<T>,
         joint: Joint,
-        body: RigidBody,
+        body: RigidBody<T>,
     ) -> Self {
         self.frames.push(Frame {
             name: name.into(),
@@ -318,7 +376,7 @@ impl KinematicTreeBuilder {
     }
 
     /// Sets the gravity acceleration in world axes, m/s².
-    pub fn gravity(mut self, g: Vec3) -> Self {
+    pub fn gravity(mut self, g: Vec3<T>) -> Self {
         self.gravity = g;
         self
     }
@@ -343,8 +401,8 @@ impl KinematicTreeBuilder {
     /// (tolerance 1e-9; a joint axis within it is normalized), a body is unphysical
     /// ([`RigidBody::validate`]), or a limit is NaN or has `lower > upper`;
     /// [`Error::DuplicateName`] if two frames share a name; [`Error::DimensionMismatch`] for a
-    /// tree with no frames.
-    pub fn build(self) -> Result<KinematicTree> {
+    /// tree with no frames. A dual tree is checked on its values.
+    pub fn build(self) -> Result<KinematicTree<T>> {
         if self.frames.is_empty() {
             return Err(Error::DimensionMismatch {
                 what: "number of frames",
@@ -352,7 +410,7 @@ impl KinematicTreeBuilder {
                 found: 0,
             });
         }
-        for (i, c) in self.gravity.to_array().iter().enumerate() {
+        for (i, c) in self.gravity.map(T::value).to_array().iter().enumerate() {
             if !c.is_finite() {
                 return Err(Error::invalid(
                     format!("gravity[{i}]"),
@@ -502,9 +560,10 @@ fn validate_transform(name: impl core::fmt::Display, t: &Transform) -> Result<f6
 /// The rotation nearest to `r`, a proper rotation to within 1e-9: one Newton–Schulz step of the
 /// polar decomposition, $R (3I - R^\mathsf{T}R)/2$, which squares the defect (1e-9 → 1e-18,
 /// below rounding).
-fn nearest_rotation(r: &Mat3) -> Mat3 {
+fn nearest_rotation<T: Scalar>(r: &Mat3<T>) -> Mat3<T> {
     let rtr = r.transpose().mul_mat(r);
-    r.mul_mat(&(Mat3::identity().scale(3.0) - rtr)).scale(0.5)
+    r.mul_mat(&(Mat3::identity().scale(T::from_f64(3.0)) - rtr))
+        .scale(T::from_f64(0.5))
 }
 
 #[cfg(test)]

@@ -3,18 +3,20 @@
 use super::acceleration::joint_subspace;
 use crate::chain::{Joint, JointKind, MultibodyChain};
 use crate::error::{check_finite_slice, Error, Result};
-use crate::spatial::{rot_axis_sin_cos, sin_cos_into, Mat3, Transform, Vec3};
+use crate::spatial::{rot_axis_sin_cos, sin_cos_into, Mat3, Scalar, Transform, Vec3};
 use crate::workspace::Workspace;
 use num_traits::Float;
 
 /// World placements of all frames for `q`, written into `out` (length `n_frames`), generic over
-/// the float type (use it with dual numbers for exact derivatives).
+/// the scalar of the chain and of `q` (a chain over dual numbers, or dual coordinates on an
+/// `f64` chain lifted with [`KinematicTree::map`](crate::chain::KinematicTree::map), give exact
+/// derivatives).
 ///
 /// No validation: `q.len() == chain.dof()` and `out.len() == chain.n_frames()` are the caller's.
 ///
 /// # Panics
 /// If the lengths are wrong.
-pub fn frame_transforms<T: Float, C: MultibodyChain + ?Sized>(
+pub fn frame_transforms<T: Scalar, C: MultibodyChain<T> + ?Sized>(
     chain: &C,
     q: &[T],
     out: &mut [Transform<T>],
@@ -23,7 +25,7 @@ pub fn frame_transforms<T: Float, C: MultibodyChain + ?Sized>(
     chain_placements(
         |i| chain.parent(i),
         |i| chain.joint(i),
-        |i| chain.parent_t_joint(i).cast::<T>(),
+        |i| *chain.parent_t_joint(i),
         q,
         &mut out[..n],
     );

@@ -161,6 +161,14 @@ impl<T: Float> Mat3<T> {
         self.m.iter().flatten().all(|v| v.is_finite())
     }
 
+    /// The matrix with `f` applied to each entry.
+    #[inline]
+    pub fn map<U: Float>(&self, f: impl Fn(T) -> U) -> Mat3<U> {
+        Mat3 {
+            m: self.m.map(|r| r.map(&f)),
+        }
+    }
+
     /// Converts each entry to another float type.
     #[inline]
     pub fn cast<U: Float>(&self) -> Mat3<U> {
@@ -174,23 +182,18 @@ impl<T: Float> Mat3<T> {
     }
 }
 
-impl Mat3 {
-    /// Bitwise test for the identity matrix: one branch instead of nine (a `-0.0` entry counts
-    /// as "not identity", which only selects the general, equally exact path).
+impl<T: super::Scalar> Mat3<T> {
+    /// Exact test for the identity matrix: the diagonal exactly one, every other entry `+0.0`
+    /// bit for bit ([`Scalar::is_zero_bits`](super::Scalar::is_zero_bits); a `-0.0` entry counts
+    /// as "not identity", which only selects the general, equally exact path). For a dual
+    /// matrix every tangent must be zero too.
     #[inline(always)]
     pub(crate) fn is_identity_bits(&self) -> bool {
-        let one = 1.0_f64.to_bits();
         let m = &self.m;
-        ((m[0][0].to_bits() ^ one)
-            | (m[1][1].to_bits() ^ one)
-            | (m[2][2].to_bits() ^ one)
-            | m[0][1].to_bits()
-            | m[0][2].to_bits()
-            | m[1][0].to_bits()
-            | m[1][2].to_bits()
-            | m[2][0].to_bits()
-            | m[2][1].to_bits())
-            == 0
+        T::all_zero_bits([m[0][1], m[0][2], m[1][0], m[1][2], m[2][0], m[2][1]])
+            && [m[0][0], m[1][1], m[2][2]]
+                .iter()
+                .all(|d| d.exact_eq(T::one()))
     }
 }
 

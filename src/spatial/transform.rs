@@ -82,6 +82,12 @@ impl<T: Float> Transform<T> {
         self.rotation.is_finite() && self.translation.is_finite()
     }
 
+    /// The placement with `f` applied to each number.
+    #[inline]
+    pub fn map<U: Float>(&self, f: impl Fn(T) -> U) -> Transform<U> {
+        Transform::new(self.rotation.map(&f), self.translation.map(&f))
+    }
+
     /// Converts each entry to another float type.
     #[inline]
     pub fn cast<U: Float>(&self) -> Transform<U> {

@@ -97,6 +97,13 @@ impl<T: Float> Vec3<T> {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
 
+    /// The vector with `f` applied to each component (for example [`Scalar::value`](super::Scalar::value)
+    /// to drop the tangents of a dual vector).
+    #[inline]
+    pub fn map<U: Float>(self, f: impl Fn(T) -> U) -> Vec3<U> {
+        Vec3::new(f(self.x), f(self.y), f(self.z))
+    }
+
     /// Converts each component to another float type (for example `f64` into a dual number).
     ///
     /// # Panics
