@@ -35,7 +35,9 @@ use crate::spatial::{Scalar, Transform, Vec3};
 /// The segment of each frame of `chain`: the coordinate of the nearest moving joint at or above
 /// the frame (`None` if every joint from the world to the frame is fixed). Points of frames
 /// with the same segment move together.
-pub(crate) fn segments_of_frames<T: Scalar, C: MultibodyChain<T> + ?Sized>(chain: &C) -> Vec<Option<usize>> {
+pub(crate) fn segments_of_frames<T: Scalar, C: MultibodyChain<T> + ?Sized>(
+    chain: &C,
+) -> Vec<Option<usize>> {
     let mut out: Vec<Option<usize>> = Vec::with_capacity(chain.n_frames());
     for i in 0..chain.n_frames() {
         let s = chain

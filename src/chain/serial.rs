@@ -36,7 +36,6 @@ impl SerialChain {
 }
 
 impl<T: Scalar> SerialChain<T> {
-
     /// A copy with the body of frame `i` replaced (validated).
     ///
     /// # Errors

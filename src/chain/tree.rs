@@ -128,7 +128,6 @@ impl KinematicTree {
 }
 
 impl<T: Scalar> KinematicTree<T> {
-
     /// A copy with the body of frame `i` replaced (validated).
     ///
     /// # Errors

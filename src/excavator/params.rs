@@ -6,25 +6,30 @@
 //! [`ExcavatorParams::names`] reach it, so a parameter fit can vary any subset of the set by
 //! name. [`ExcavatorParams::bth600`] is the default set; `docs/model.md` gives the source of each
 //! number.
+//!
+//! The sets are generic over the scalar (`f64` by default): an `ExcavatorParams<Dual<f64>>`
+//! ([`ExcavatorParams::map_named`]) carries the derivative of every number with respect to a
+//! parameter, and the excavator's one builder turns it into a machine in dual numbers, from
+//! which [`sensitivity`](crate::sensitivity) takes the exact derivatives.
 
 use super::layout::{diagonal_stance, BaseStiffness};
 use crate::chain::RigidBody;
 use crate::elements::LinkageBranch;
 use crate::error::{check_finite, check_non_negative, check_positive, Error, Result};
 use crate::reference::{A_PRINTED, A_SCALE, B_PRINTED, B_SCALE};
-use crate::spatial::{Mat3, Vec3};
+use crate::spatial::{Mat3, Scalar, Vec3};
 
 /// Mass, mass centre and central inertia tensor of one part, in the part's own frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BodyParams {
+pub struct BodyParams<T = f64> {
     /// Mass, kg.
-    pub mass: f64,
+    pub mass: T,
     /// Mass centre `(x, y, z)` in the part's frame, m.
-    pub com: [f64; 3],
+    pub com: [T; 3],
     /// Central inertia tensor in the part's frame axes, kg·m²:
     /// `[ixx, iyy, izz, ixy, ixz, iyz]` with the products `ixy` = $I_{xy}$ (the tensor's
     /// off-diagonal entries, i.e. $-\int xy\,dm$).
-    pub inertia: [f64; 6],
+    pub inertia: [T; 6],
 }
 
 impl BodyParams {
@@ -68,9 +73,11 @@ impl BodyParams {
             inertia: [ixx, iyy, izz, 0.0, 0.0, 0.0],
         }
     }
+}
 
+impl<T: Scalar> BodyParams<T> {
     /// The part as a [`RigidBody`] in its frame.
-    pub fn rigid_body(&self) -> RigidBody {
+    pub fn rigid_body(&self) -> RigidBody<T> {
         let [ixx, iyy, izz, ixy, ixz, iyz] = self.inertia;
         RigidBody::new(
             self.mass,
@@ -79,7 +86,16 @@ impl BodyParams {
         )
     }
 
-    fn visit(&mut self, prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut f64)) {
+    /// The part with `f` applied to each number.
+    pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> BodyParams<U> {
+        BodyParams {
+            mass: f(self.mass),
+            com: self.com.map(&f),
+            inertia: self.inertia.map(&f),
+        }
+    }
+
+    fn visit(&mut self, prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut T)) {
         f(prefix.then("mass"), &mut self.mass);
         visit_point(&mut self.com, prefix.then("com"), f);
         for (name, v) in ["ixx", "iyy", "izz", "ixy", "ixz", "iyz"]
@@ -94,18 +110,27 @@ impl BodyParams {
 /// One support of the undercarriage (outrigger pad or tyre): a vertical spring and damper
 /// between the point `position` of the undercarriage frame and the ground.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SupportParams {
+pub struct SupportParams<T = f64> {
     /// Contact point `(x_i, y_i, h)` in the undercarriage frame (origin at its mass centre
     /// O1, z down, so `h > 0` is below O1), m.
-    pub position: [f64; 3],
+    pub position: [T; 3],
     /// Vertical stiffness $k_i$, N/m.
-    pub stiffness: f64,
+    pub stiffness: T,
     /// Vertical viscous damping $c_i$, N·s/m.
-    pub damping: f64,
+    pub damping: T,
 }
 
-impl SupportParams {
-    fn visit(&mut self, prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut f64)) {
+impl<T: Scalar> SupportParams<T> {
+    /// The support with `f` applied to each number.
+    pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> SupportParams<U> {
+        SupportParams {
+            position: self.position.map(&f),
+            stiffness: f(self.stiffness),
+            damping: f(self.damping),
+        }
+    }
+
+    fn visit(&mut self, prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut T)) {
         visit_point(&mut self.position, prefix.then("position"), f);
         f(prefix.then("stiffness"), &mut self.stiffness);
         f(prefix.then("damping"), &mut self.damping);
@@ -120,32 +145,48 @@ impl SupportParams {
 /// $V_p = A_p x + V_{p0}$, $V_r = A_r(s - x) + V_{r0}$, the oil stiffness is
 /// $k = n E (A_p^2/V_p + A_r^2/V_r)$ for $n$ equal cylinders in parallel.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CylinderParams {
+pub struct CylinderParams<T = f64> {
     /// Pin on the parent part, in the parent's frame, m.
-    pub base_pin: [f64; 3],
+    pub base_pin: [T; 3],
     /// Pin on the child part, in the child's frame, m.
-    pub rod_pin: [f64; 3],
+    pub rod_pin: [T; 3],
     /// Bore (piston diameter) $D$, m.
-    pub bore: f64,
+    pub bore: T,
     /// Rod diameter $d$, m (`0 < d < D`).
-    pub rod: f64,
+    pub rod: T,
     /// Stroke $s$, m.
-    pub stroke: f64,
+    pub stroke: T,
     /// Pin distance fully retracted $l_\text{min}$, m (fully extended: $l_\text{min} + s$).
-    pub retracted_length: f64,
+    pub retracted_length: T,
     /// Dead oil volume on the piston side (end clearance, hoses to the valve) $V_{p0}$, m³.
-    pub dead_volume_piston: f64,
+    pub dead_volume_piston: T,
     /// Dead oil volume on the rod side $V_{r0}$, m³.
-    pub dead_volume_rod: f64,
+    pub dead_volume_rod: T,
     /// Number $n$ of identical cylinders acting in parallel (e.g. 2 boom cylinders).
-    pub count: f64,
+    pub count: T,
     /// Viscous damping along the cylinder axis (seals, oil flow), N·s/m, for all `count`
     /// cylinders together.
-    pub damping: f64,
+    pub damping: T,
 }
 
-impl CylinderParams {
-    fn visit(&mut self, prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut f64)) {
+impl<T: Scalar> CylinderParams<T> {
+    /// The cylinder with `f` applied to each number.
+    pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> CylinderParams<U> {
+        CylinderParams {
+            base_pin: self.base_pin.map(&f),
+            rod_pin: self.rod_pin.map(&f),
+            bore: f(self.bore),
+            rod: f(self.rod),
+            stroke: f(self.stroke),
+            retracted_length: f(self.retracted_length),
+            dead_volume_piston: f(self.dead_volume_piston),
+            dead_volume_rod: f(self.dead_volume_rod),
+            count: f(self.count),
+            damping: f(self.damping),
+        }
+    }
+
+    fn visit(&mut self, prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut T)) {
         visit_point(&mut self.base_pin, prefix.then("base_pin"), f);
         visit_point(&mut self.rod_pin, prefix.then("rod_pin"), f);
         f(prefix.then("bore"), &mut self.bore);
@@ -162,20 +203,22 @@ impl CylinderParams {
     }
 
     /// Piston area $A_p = \pi D^2/4$, m².
-    pub fn piston_area(&self) -> f64 {
-        core::f64::consts::FRAC_PI_4 * self.bore * self.bore
+    pub fn piston_area(&self) -> T {
+        T::from_f64(core::f64::consts::FRAC_PI_4) * self.bore * self.bore
     }
 
     /// Annulus (rod-side) area $A_r = \pi(D^2 - d^2)/4$, m².
-    pub fn annulus_area(&self) -> f64 {
-        core::f64::consts::FRAC_PI_4 * (self.bore * self.bore - self.rod * self.rod)
+    pub fn annulus_area(&self) -> T {
+        T::from_f64(core::f64::consts::FRAC_PI_4) * (self.bore * self.bore - self.rod * self.rod)
     }
 
     /// Fully extended pin distance $l_\text{min} + s$, m.
-    pub fn extended_length(&self) -> f64 {
+    pub fn extended_length(&self) -> T {
         self.retracted_length + self.stroke
     }
+}
 
+impl CylinderParams {
     fn validate(&self, name: &str) -> Result<()> {
         check_positive(format_args!("{name}.bore"), self.bore)?;
         check_positive(format_args!("{name}.rod"), self.rod)?;
@@ -203,7 +246,7 @@ impl CylinderParams {
 
 /// How the bucket cylinder turns the bucket.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum BucketDrive {
+pub enum BucketDrive<T = f64> {
     /// The paper's model: the cylinder acts directly between the arm (`bucket_cylinder.base_pin`)
     /// and the bucket (`bucket_cylinder.rod_pin`), its length the pin distance. This is what
     /// reproduces the paper (Table 2) and what [`ExcavatorParams::bth600`] uses.
@@ -212,34 +255,47 @@ pub enum BucketDrive {
     /// (`bucket_cylinder.base_pin`) and the rocker–link joint of a four-bar linkage
     /// ([`BucketLinkageParams`]; `bucket_cylinder.rod_pin` is then not used), its length the
     /// linkage's closed-form $l(\gamma)$ ([`FourBarLinkage`](crate::elements::FourBarLinkage)).
-    Linkage(BucketLinkageParams),
+    Linkage(BucketLinkageParams<T>),
 }
 
 /// The bucket's four-bar linkage (massless links): a rocker (guide link) pivoting on the arm
 /// and a connecting link to the bucket, meeting at the cylinder's rod-end pin $J$. Sources of
 /// the numbers of [`ExcavatorParams::bth600_linkage`] in `docs/model.md`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BucketLinkageParams {
+pub struct BucketLinkageParams<T = f64> {
     /// The rocker's pivot $R$ on the arm, in the arm frame, m.
-    pub rocker_pivot: [f64; 3],
+    pub rocker_pivot: [T; 3],
     /// Rocker length $\lvert J - R\rvert$, m.
-    pub rocker_length: f64,
+    pub rocker_length: T,
     /// Connecting-link length $\lvert J - K\rvert$, m.
-    pub link_length: f64,
+    pub link_length: T,
     /// The connecting link's pin $K$ on the bucket, in the bucket frame, m.
-    pub bucket_pin: [f64; 3],
+    pub bucket_pin: [T; 3],
     /// The assembly of the loop (fixed by the construction).
     pub branch: LinkageBranch,
 }
 
-impl BucketLinkageParams {
-    fn visit(&mut self, prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut f64)) {
+impl<T: Scalar> BucketLinkageParams<T> {
+    /// The linkage with `f` applied to each number.
+    pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> BucketLinkageParams<U> {
+        BucketLinkageParams {
+            rocker_pivot: self.rocker_pivot.map(&f),
+            rocker_length: f(self.rocker_length),
+            link_length: f(self.link_length),
+            bucket_pin: self.bucket_pin.map(&f),
+            branch: self.branch,
+        }
+    }
+
+    fn visit(&mut self, prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut T)) {
         visit_point(&mut self.rocker_pivot, prefix.then("rocker_pivot"), f);
         f(prefix.then("rocker_length"), &mut self.rocker_length);
         f(prefix.then("link_length"), &mut self.link_length);
         visit_point(&mut self.bucket_pin, prefix.then("bucket_pin"), f);
     }
+}
 
+impl BucketLinkageParams {
     fn validate(&self, name: &str) -> Result<()> {
         check_positive(format_args!("{name}.rocker_length"), self.rocker_length)?;
         check_positive(format_args!("{name}.link_length"), self.link_length)
@@ -252,54 +308,54 @@ impl BucketLinkageParams {
 /// slew angle ψ about z), boom (origin O3, x3 towards O4), arm (origin O4, x4 towards O5),
 /// bucket (origin O5, x5 through the cutting edge E).
 #[derive(Debug, Clone, PartialEq)]
-pub struct ExcavatorParams {
+pub struct ExcavatorParams<T = f64> {
     /// Undercarriage (chassis, axles, outriggers); its mass centre is the frame origin O1, so
     /// `undercarriage.com` should be zero.
-    pub undercarriage: BodyParams,
+    pub undercarriage: BodyParams<T>,
     /// Platform (revolving superstructure with engine, counterweight and cab), in the platform
     /// frame.
-    pub platform: BodyParams,
+    pub platform: BodyParams<T>,
     /// Boom, in the boom frame.
-    pub boom: BodyParams,
+    pub boom: BodyParams<T>,
     /// Arm (stick), in the arm frame.
-    pub arm: BodyParams,
+    pub arm: BodyParams<T>,
     /// Empty bucket, in the bucket frame.
-    pub bucket: BodyParams,
+    pub bucket: BodyParams<T>,
     /// Soil payload in the bucket, in the bucket frame (mass `0` for an empty bucket).
-    pub payload: BodyParams,
+    pub payload: BodyParams<T>,
     /// Slewing-bearing centre O2 in the undercarriage frame, m.
-    pub slew_bearing: [f64; 3],
+    pub slew_bearing: [T; 3],
     /// Boom foot pin O3 in the platform frame, m.
-    pub boom_foot: [f64; 3],
+    pub boom_foot: [T; 3],
     /// Boom kinematic length $|O_3O_4|$ along x3, m.
-    pub boom_length: f64,
+    pub boom_length: T,
     /// Arm kinematic length $|O_4O_5|$ along x4, m.
-    pub arm_length: f64,
+    pub arm_length: T,
     /// Bucket kinematic length $|O_5E|$ along x5 to the cutting edge E, m.
-    pub bucket_length: f64,
+    pub bucket_length: T,
     /// Operator seat point S in the platform frame, m.
-    pub seat: [f64; 3],
+    pub seat: [T; 3],
     /// The supports (at least 3), in the undercarriage frame.
-    pub supports: Vec<SupportParams>,
+    pub supports: Vec<SupportParams<T>>,
     /// Boom cylinder(s): base pin in the platform frame, rod pin in the boom frame.
-    pub boom_cylinder: CylinderParams,
+    pub boom_cylinder: CylinderParams<T>,
     /// Arm cylinder: base pin in the boom frame, rod pin in the arm frame.
-    pub arm_cylinder: CylinderParams,
+    pub arm_cylinder: CylinderParams<T>,
     /// Bucket cylinder: base pin in the arm frame, rod pin in the bucket frame (with
     /// [`BucketDrive::Direct`]; through the linkage the rod end is the linkage's joint and
     /// `rod_pin` is not used).
-    pub bucket_cylinder: CylinderParams,
+    pub bucket_cylinder: CylinderParams<T>,
     /// How the bucket cylinder turns the bucket: directly (the paper's model) or through the
     /// four-bar linkage. Its scalars are named `bucket_linkage.…` (only with the linkage).
-    pub bucket_drive: BucketDrive,
+    pub bucket_drive: BucketDrive<T>,
     /// Effective bulk modulus of the oil (with hoses and entrained air) $E$, Pa.
-    pub oil_bulk_modulus: f64,
+    pub oil_bulk_modulus: T,
     /// Gravity acceleration along the world z axis (down), m/s².
-    pub gravity: f64,
+    pub gravity: T,
 }
 
 /// Visits the three components of a point as `prefix.x`, `prefix.y`, `prefix.z`.
-fn visit_point(p: &mut [f64; 3], prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut f64)) {
+fn visit_point<T>(p: &mut [T; 3], prefix: Name<'_>, f: &mut dyn FnMut(Name<'_>, &mut T)) {
     for (c, v) in ["x", "y", "z"].iter().zip(p.iter_mut()) {
         f(prefix.then(c), v);
     }
@@ -406,6 +462,80 @@ pub const PAPER_BASE_STIFFNESS: BaseStiffness = BaseStiffness {
 /// Total mass of the BTH-600 with its payload, the paper's $A_{11}$ = 10 633 kg (from
 /// [`reference::A_PRINTED`](crate::reference::A_PRINTED)).
 pub const PAPER_TOTAL_MASS: f64 = A_PRINTED[0][0] * A_SCALE;
+
+impl<T: Scalar> ExcavatorParams<T> {
+    /// Calls `f(name, &mut value)` for every scalar of the set, in a fixed order.
+    fn visit(&mut self, f: &mut dyn FnMut(Name<'_>, &mut T)) {
+        let r = Name::root;
+        self.undercarriage.visit(r("undercarriage"), f);
+        self.platform.visit(r("platform"), f);
+        self.boom.visit(r("boom"), f);
+        self.arm.visit(r("arm"), f);
+        self.bucket.visit(r("bucket"), f);
+        self.payload.visit(r("payload"), f);
+        visit_point(&mut self.slew_bearing, r("slew_bearing"), f);
+        visit_point(&mut self.boom_foot, r("boom_foot"), f);
+        f(r("boom_length"), &mut self.boom_length);
+        f(r("arm_length"), &mut self.arm_length);
+        f(r("bucket_length"), &mut self.bucket_length);
+        visit_point(&mut self.seat, r("seat"), f);
+        for (i, s) in self.supports.iter_mut().enumerate() {
+            s.visit(Name::indexed("supports", i), f);
+        }
+        self.boom_cylinder.visit(r("boom_cylinder"), f);
+        self.arm_cylinder.visit(r("arm_cylinder"), f);
+        self.bucket_cylinder.visit(r("bucket_cylinder"), f);
+        if let BucketDrive::Linkage(l) = &mut self.bucket_drive {
+            l.visit(r("bucket_linkage"), f);
+        }
+        f(r("oil_bulk_modulus"), &mut self.oil_bulk_modulus);
+        f(r("gravity"), &mut self.gravity);
+    }
+
+    /// Total mass of all parts with the payload, kg.
+    pub fn total_mass(&self) -> T {
+        self.undercarriage.mass
+            + self.platform.mass
+            + self.boom.mass
+            + self.arm.mass
+            + self.bucket.mass
+            + self.payload.mass
+    }
+
+    /// The set with `f` applied to each number (a lift into another scalar, or the values of a
+    /// dual set: `p.map(Scalar::value)`).
+    pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> ExcavatorParams<U> {
+        ExcavatorParams {
+            undercarriage: self.undercarriage.map(&f),
+            platform: self.platform.map(&f),
+            boom: self.boom.map(&f),
+            arm: self.arm.map(&f),
+            bucket: self.bucket.map(&f),
+            payload: self.payload.map(&f),
+            slew_bearing: self.slew_bearing.map(&f),
+            boom_foot: self.boom_foot.map(&f),
+            boom_length: f(self.boom_length),
+            arm_length: f(self.arm_length),
+            bucket_length: f(self.bucket_length),
+            seat: self.seat.map(&f),
+            supports: self.supports.iter().map(|s| s.map(&f)).collect(),
+            boom_cylinder: self.boom_cylinder.map(&f),
+            arm_cylinder: self.arm_cylinder.map(&f),
+            bucket_cylinder: self.bucket_cylinder.map(&f),
+            bucket_drive: match &self.bucket_drive {
+                BucketDrive::Direct => BucketDrive::Direct,
+                BucketDrive::Linkage(l) => BucketDrive::Linkage(l.map(&f)),
+            },
+            oil_bulk_modulus: f(self.oil_bulk_modulus),
+            gravity: f(self.gravity),
+        }
+    }
+
+    /// The parameters of `T` as plain numbers ([`Scalar::value`] of each).
+    pub fn values(&self) -> ExcavatorParams {
+        self.map(T::value)
+    }
+}
 
 impl ExcavatorParams {
     /// The default parameter set for the BTH-600 wheeled excavator (sources in
@@ -519,34 +649,6 @@ impl ExcavatorParams {
         p
     }
 
-    /// Calls `f(name, &mut value)` for every scalar of the set, in a fixed order.
-    fn visit(&mut self, f: &mut dyn FnMut(Name<'_>, &mut f64)) {
-        let r = Name::root;
-        self.undercarriage.visit(r("undercarriage"), f);
-        self.platform.visit(r("platform"), f);
-        self.boom.visit(r("boom"), f);
-        self.arm.visit(r("arm"), f);
-        self.bucket.visit(r("bucket"), f);
-        self.payload.visit(r("payload"), f);
-        visit_point(&mut self.slew_bearing, r("slew_bearing"), f);
-        visit_point(&mut self.boom_foot, r("boom_foot"), f);
-        f(r("boom_length"), &mut self.boom_length);
-        f(r("arm_length"), &mut self.arm_length);
-        f(r("bucket_length"), &mut self.bucket_length);
-        visit_point(&mut self.seat, r("seat"), f);
-        for (i, s) in self.supports.iter_mut().enumerate() {
-            s.visit(Name::indexed("supports", i), f);
-        }
-        self.boom_cylinder.visit(r("boom_cylinder"), f);
-        self.arm_cylinder.visit(r("arm_cylinder"), f);
-        self.bucket_cylinder.visit(r("bucket_cylinder"), f);
-        if let BucketDrive::Linkage(l) = &mut self.bucket_drive {
-            l.visit(r("bucket_linkage"), f);
-        }
-        f(r("oil_bulk_modulus"), &mut self.oil_bulk_modulus);
-        f(r("gravity"), &mut self.gravity);
-    }
-
     /// The names of every scalar parameter, in a fixed order (for example `"boom.mass"`,
     /// `"boom.com.x"`, `"boom.iyy"`, `"supports[0].stiffness"`, `"arm_cylinder.bore"`).
     pub fn names(&self) -> Vec<String> {
@@ -614,22 +716,30 @@ impl ExcavatorParams {
         });
     }
 
-    /// The set with every scalar replaced by `f(name, value)` (in the order of
-    /// [`names`](Self::names)), e.g. a tangent set for the exact sensitivities.
-    pub(crate) fn map_scalars(&self, mut f: impl FnMut(&str, f64) -> f64) -> ExcavatorParams {
-        let mut out = self.clone();
-        out.visit(&mut |n, v| *v = f(&n.to_string(), *v));
+    /// The set in the scalar `U` with every number replaced by `f(name, value)` (names as in
+    /// [`names`](Self::names)): for example the set whose numbers carry the derivative with
+    /// respect to one parameter, `p.map_named(|n, v| Dual::new(v, if n == "boom.mass" { 1.0 } else { 0.0 }))`.
+    ///
+    /// ```
+    /// use excavator_dynamics::excavator::ExcavatorParams;
+    /// use excavator_dynamics::spatial::Dual;
+    /// let p = ExcavatorParams::bth600();
+    /// let d = p.map_named(|n, v| Dual::new(v, if n == "boom_length" { 1.0 } else { 0.0 }));
+    /// assert_eq!(d.boom_length, Dual::new(4.6, 1.0));
+    /// assert_eq!(d.arm_length.eps, 0.0);
+    /// assert_eq!(d.values(), p);
+    /// ```
+    pub fn map_named<U: Scalar>(&self, mut f: impl FnMut(&str, f64) -> U) -> ExcavatorParams<U> {
+        let mut values = Vec::new();
+        self.clone()
+            .visit(&mut |n, v| values.push(f(&n.to_string(), *v)));
+        let mut out = self.map(|_| U::zero());
+        let mut k = 0;
+        out.visit(&mut |_, v| {
+            *v = values[k];
+            k += 1;
+        });
         out
-    }
-
-    /// Total mass of all parts with the payload, kg.
-    pub fn total_mass(&self) -> f64 {
-        self.undercarriage.mass
-            + self.platform.mass
-            + self.boom.mass
-            + self.arm.mass
-            + self.bucket.mass
-            + self.payload.mass
     }
 
     /// Checks every field (the geometric checks that need the pose are in

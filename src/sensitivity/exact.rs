@@ -52,7 +52,8 @@ pub(crate) fn exact_matrix_derivatives(
     let mut out = Vec::with_capacity(model.parameter_names().len());
     for name in model.parameter_names() {
         let members: Vec<&str> = name.split('&').collect();
-        let tangent = params.map_scalars(|n, _| if members.contains(&n) { 1.0 } else { 0.0 });
+        let tangent: crate::excavator::ExcavatorParams =
+            params.map_named(|n, _| if members.contains(&n) { 1.0 } else { 0.0 });
         let g = seeded::<Dual<f64>>(&params, &tangent, ex.pose())?;
         let mut qd: [Dual<f64>; 6] = q.map(Dual::constant);
         if let Some((q_star, factor)) = &moving {
