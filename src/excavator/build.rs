@@ -2,13 +2,13 @@
 
 use super::params::{BucketDrive, CylinderParams, ExcavatorParams};
 use super::pose::Pose;
-use crate::chain::{Joint, RigidBody, SerialChain};
+use crate::chain::{Joint, RigidBody, SerialChain, SerialChainBuilder};
 use crate::elements::{
     Attachment, CylinderSpec, Element, FourBarLinkage, FourBarSpec, HydraulicCylinder,
 };
 use crate::error::{Error, Result};
 use crate::machine::{Machine, Support, SupportedMachine};
-use crate::spatial::{rot_z, Transform, Vec3};
+use crate::spatial::{rot_z, Scalar, Transform, Vec3};
 use crate::workspace::Workspace;
 use num_traits::Float;
 
@@ -82,7 +82,7 @@ impl CylinderId {
 /// motion), in the order of [`frames`]: identity for the base frames, $T(O_2)R_z(\psi)$ for
 /// the platform, $T(O_3)$, $T(l_3 e_x)$, $T(l_4 e_x)$ for boom, arm and bucket. Generic so that
 /// the exact sensitivities (crate::sensitivity) place the frames with dual numbers.
-pub(crate) fn frame_offsets<T: Float>(
+pub(crate) fn frame_offsets<T: Scalar>(
     slew_bearing: [T; 3],
     boom_foot: [T; 3],
     boom_length: T,
@@ -90,7 +90,7 @@ pub(crate) fn frame_offsets<T: Float>(
     slew: f64,
 ) -> [Transform<T>; 7] {
     let z = T::zero();
-    let slew = T::from(slew).expect("f64 fits");
+    let slew = T::from_f64(slew);
     [
         Transform::identity(),
         Transform::identity(),
@@ -115,8 +115,12 @@ pub(crate) fn frame_joints() -> [Joint; 7] {
     ]
 }
 
-/// The serial chain of the excavator for `params` and `pose` (not validated).
-pub(crate) fn build_chain(p: &ExcavatorParams, pose: &Pose) -> Result<SerialChain> {
+/// The serial chain of the excavator for `params` and `pose` (not validated), in the scalar of
+/// the parameters.
+pub(crate) fn build_chain<T: Scalar>(
+    p: &ExcavatorParams<T>,
+    pose: &Pose,
+) -> Result<SerialChain<T>> {
     chain_with(p, pose_offsets(p, pose), frame_joints())
 }
 
@@ -124,7 +128,10 @@ pub(crate) fn build_chain(p: &ExcavatorParams, pose: &Pose) -> Result<SerialChai
 /// turns about its z axis by the coordinate ψ (placement $T(O_2)$, revolute z) instead of being
 /// fixed at $T(O_2)R_z(\psi)$; at $\psi$ = `pose.slew` its kinematics are those of
 /// [`build_chain`].
-pub(crate) fn build_slewing_chain(p: &ExcavatorParams, pose: &Pose) -> Result<SerialChain> {
+pub(crate) fn build_slewing_chain<T: Scalar>(
+    p: &ExcavatorParams<T>,
+    pose: &Pose,
+) -> Result<SerialChain<T>> {
     let mut offsets = pose_offsets(p, pose);
     offsets[frames::PLATFORM] = Transform::from_translation(Vec3::from_array(p.slew_bearing));
     let mut joints = frame_joints();
@@ -133,11 +140,11 @@ pub(crate) fn build_slewing_chain(p: &ExcavatorParams, pose: &Pose) -> Result<Se
 }
 
 /// The chain of `p`'s bodies at the placements `offsets` with the joints `joints`.
-fn chain_with(
-    p: &ExcavatorParams,
-    offsets: [Transform; 7],
+fn chain_with<T: Scalar>(
+    p: &ExcavatorParams<T>,
+    offsets: [Transform<T>; 7],
     joints: [Joint; 7],
-) -> Result<SerialChain> {
+) -> Result<SerialChain<T>> {
     let bucket = bucket_body(p);
     let bodies = [
         RigidBody::massless(),
@@ -148,7 +155,8 @@ fn chain_with(
         p.arm.rigid_body(),
         bucket,
     ];
-    let mut builder = SerialChain::builder().gravity(Vec3::new(0.0, 0.0, p.gravity));
+    let zero = T::zero();
+    let mut builder = SerialChainBuilder::new().gravity(Vec3::new(zero, zero, p.gravity));
     for (i, joint) in joints.into_iter().enumerate() {
         builder = builder.frame(frames::NAMES[i], offsets[i], joint, bodies[i]);
     }
@@ -192,7 +200,7 @@ pub(crate) fn cylinder_spec(c: &CylinderParams, bulk_modulus: f64) -> CylinderSp
 }
 
 /// The frames' placements ([`frame_offsets`]) of `p` at `pose`'s slew.
-fn pose_offsets(p: &ExcavatorParams, pose: &Pose) -> [Transform; 7] {
+fn pose_offsets<T: Scalar>(p: &ExcavatorParams<T>, pose: &Pose) -> [Transform<T>; 7] {
     frame_offsets(
         p.slew_bearing,
         p.boom_foot,
@@ -203,7 +211,7 @@ fn pose_offsets(p: &ExcavatorParams, pose: &Pose) -> [Transform; 7] {
 }
 
 /// The bucket's body with the payload in it.
-fn bucket_body(p: &ExcavatorParams) -> RigidBody {
+fn bucket_body<T: Scalar>(p: &ExcavatorParams<T>) -> RigidBody<T> {
     p.bucket.rigid_body().combined(&p.payload.rigid_body())
 }
 

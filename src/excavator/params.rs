@@ -502,6 +502,47 @@ impl<T: Scalar> ExcavatorParams<T> {
             + self.payload.mass
     }
 
+    /// The names of every scalar parameter, in a fixed order (for example `"boom.mass"`,
+    /// `"boom.com.x"`, `"boom.iyy"`, `"supports[0].stiffness"`, `"arm_cylinder.bore"`).
+    pub fn names(&self) -> Vec<String> {
+        let mut names = Vec::new();
+        self.clone().visit(&mut |n, _| names.push(n.to_string()));
+        names
+    }
+
+    /// The value of the parameter `name` (see [`names`](Self::names)), `None` if unknown.
+    pub fn get(&self, name: &str) -> Option<T> {
+        let mut found = None;
+        self.clone().visit(&mut |n, v| {
+            if found.is_none() && n.is(name) {
+                found = Some(*v);
+            }
+        });
+        found
+    }
+
+    /// Sets the parameter `name` to `value` (not validated here: [`Excavator::new`] validates
+    /// the whole set).
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] if `name` is not one of [`names`](Self::names).
+    ///
+    /// [`Excavator::new`]: super::Excavator::new
+    pub fn set(&mut self, name: &str, value: T) -> Result<()> {
+        let mut hit = false;
+        self.visit(&mut |n, v| {
+            if !hit && n.is(name) {
+                *v = value;
+                hit = true;
+            }
+        });
+        if hit {
+            Ok(())
+        } else {
+            Err(Error::unknown_name("parameter", name, self.names()))
+        }
+    }
+
     /// The set with `f` applied to each number (a lift into another scalar, or the values of a
     /// dual set: `p.map(Scalar::value)`).
     pub fn map<U: Scalar>(&self, f: impl Fn(T) -> U) -> ExcavatorParams<U> {
@@ -647,47 +688,6 @@ impl ExcavatorParams {
             branch: LinkageBranch::CounterClockwise,
         });
         p
-    }
-
-    /// The names of every scalar parameter, in a fixed order (for example `"boom.mass"`,
-    /// `"boom.com.x"`, `"boom.iyy"`, `"supports[0].stiffness"`, `"arm_cylinder.bore"`).
-    pub fn names(&self) -> Vec<String> {
-        let mut names = Vec::new();
-        self.clone().visit(&mut |n, _| names.push(n.to_string()));
-        names
-    }
-
-    /// The value of the parameter `name` (see [`names`](Self::names)), `None` if unknown.
-    pub fn get(&self, name: &str) -> Option<f64> {
-        let mut found = None;
-        self.clone().visit(&mut |n, v| {
-            if found.is_none() && n.is(name) {
-                found = Some(*v);
-            }
-        });
-        found
-    }
-
-    /// Sets the parameter `name` to `value` (not validated here: [`Excavator::new`] validates
-    /// the whole set).
-    ///
-    /// # Errors
-    /// [`Error::UnknownName`] if `name` is not one of [`names`](Self::names).
-    ///
-    /// [`Excavator::new`]: super::Excavator::new
-    pub fn set(&mut self, name: &str, value: f64) -> Result<()> {
-        let mut hit = false;
-        self.visit(&mut |n, v| {
-            if !hit && n.is(name) {
-                *v = value;
-                hit = true;
-            }
-        });
-        if hit {
-            Ok(())
-        } else {
-            Err(Error::unknown_name("parameter", name, self.names()))
-        }
     }
 
     /// The position of the parameter `name` in [`names`](Self::names), `None` if unknown.

@@ -17,7 +17,7 @@ use faer::Mat;
 use num_traits::Float;
 
 /// Scalars built from a value and a tangent: `f64` keeps the value, `Dual<f64>` both.
-pub(crate) trait Seed: Float {
+pub(crate) trait Seed: crate::spatial::Scalar {
     /// The scalar of value `v` and tangent `t`.
     fn seed(v: f64, t: f64) -> Self;
 }

@@ -13,18 +13,27 @@ use super::SystemWorkspace;
 use crate::chain::JointKind;
 use crate::chain::MultibodyChain;
 use crate::kinematics::{point_jacobian, point_position};
-use crate::spatial::Vec3;
+use crate::spatial::{Scalar, Transform, Vec3};
 
-/// $V_g$ after forward kinematics on `ws.dynamics`.
+/// $V_g$ after forward kinematics on `ws.dynamics` ([`potential_at`] of its placements).
 pub(crate) fn potential<C: MultibodyChain + ?Sized>(chain: &C, ws: &SystemWorkspace) -> f64 {
+    potential_at(chain, &ws.dynamics.world_t_frame)
+}
+
+/// $V_g = -\sum_b m_b\, g \cdot c_b$ for the world placements `world_t_frame` of the frames, in
+/// the chain's scalar: the one definition of the gravity potential, which the `f64` system
+/// evaluates on its workspace and [`sensitivity`](crate::sensitivity) on dual numbers.
+pub(crate) fn potential_at<T: Scalar, C: MultibodyChain<T> + ?Sized>(
+    chain: &C,
+    world_t_frame: &[Transform<T>],
+) -> T {
     let g = chain.gravity();
     (0..chain.n_frames())
-        .filter(|&i| chain.body(i).mass != 0.0)
-        .map(|i| {
+        .filter(|&i| !chain.body(i).mass.is_exact_zero())
+        .fold(T::zero(), |v, i| {
             let b = chain.body(i);
-            -b.mass * g.dot(point_position(&ws.dynamics, i, b.com))
+            v - b.mass * g.dot(world_t_frame[i].transform_point(b.com))
         })
-        .sum()
 }
 
 /// `grad += ∂V_g/∂q`; with `scale`, also `scale[k] += Σ_b m_b |g| |J_{c_b,k}|`, the size of
