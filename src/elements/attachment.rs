@@ -5,22 +5,24 @@ use crate::error::{Error, Result};
 use crate::kinematics::{
     add_projected_point_jacobian, point_hessian_block, point_jacobian, point_position,
 };
-use crate::spatial::Vec3;
+use crate::spatial::{Scalar, Transform, Vec3};
 use crate::workspace::Workspace;
 use core::ops::Range;
 
-/// A point fixed in a frame of the chain, or in the world (the ground).
+/// A point fixed in a frame of the chain, or in the world (the ground). Generic over the
+/// scalar of its coordinates (`f64` by default; a [`Dual`](crate::spatial::Dual) point carries
+/// the derivative with respect to where it is mounted).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Attachment {
+pub struct Attachment<T = f64> {
     /// The frame carrying the point; `None` for the ground (world frame).
     pub frame: Option<usize>,
     /// The point's coordinates in that frame (world coordinates for the ground), m.
-    pub point: Vec3,
+    pub point: Vec3<T>,
 }
 
-impl Attachment {
+impl<T: Scalar> Attachment<T> {
     /// The point `point` of frame `frame`.
-    pub fn on_frame(frame: usize, point: Vec3) -> Self {
+    pub fn on_frame(frame: usize, point: Vec3<T>) -> Self {
         Attachment {
             frame: Some(frame),
             point,
@@ -28,7 +30,7 @@ impl Attachment {
     }
 
     /// The world-fixed point `point`.
-    pub fn ground(point: Vec3) -> Self {
+    pub fn ground(point: Vec3<T>) -> Self {
         Attachment { frame: None, point }
     }
 
@@ -36,8 +38,8 @@ impl Attachment {
     /// fields named `name.a` and `name.b`).
     pub(crate) fn check_pair<C: MultibodyChain + ?Sized>(
         name: &str,
-        a: &Attachment,
-        b: &Attachment,
+        a: &Attachment<T>,
+        b: &Attachment<T>,
         chain: &C,
     ) -> Result<()> {
         a.check(&format!("{name}.a"), chain)?;
@@ -47,10 +49,10 @@ impl Attachment {
     /// Checks the point is finite and the frame exists in `chain`; `name` prefixes the message.
     pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, name: &str, chain: &C) -> Result<()> {
         for (i, v) in self.point.to_array().iter().enumerate() {
-            if !v.is_finite() {
+            if !v.value().is_finite() {
                 return Err(Error::invalid(
                     format!("{name}.point[{i}]"),
-                    *v,
+                    v.value(),
                     "must be finite",
                 ));
             }
@@ -65,6 +67,31 @@ impl Attachment {
             }
         }
         Ok(())
+    }
+
+    /// World position at the frame placements `world_t_frame` (after each frame's joint, as
+    /// [`frame_transforms`](crate::kinematics::frame_transforms) gives); the ground point is
+    /// in world coordinates already.
+    ///
+    /// # Panics
+    /// If the frame is out of range of `world_t_frame`.
+    #[inline(always)]
+    pub fn position_in(&self, world_t_frame: &[Transform<T>]) -> Vec3<T> {
+        match self.frame {
+            Some(f) => world_t_frame[f].transform_point(self.point),
+            None => self.point,
+        }
+    }
+}
+
+impl Attachment {
+    /// The same attachment with its point's coordinates as constants of the scalar `U` (to
+    /// seed a [`Dual`](crate::spatial::Dual) tangent on some of them).
+    pub fn lift<U: Scalar>(&self) -> Attachment<U> {
+        Attachment {
+            frame: self.frame,
+            point: Vec3::from_array(self.point.to_array().map(U::from_f64)),
+        }
     }
 
     /// World position after forward kinematics.

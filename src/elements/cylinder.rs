@@ -4,8 +4,9 @@ use super::measure::{Measured, Need, SpringLaw};
 use super::mount::CylinderMount;
 use super::{Attachment, ElementScratch, FourBarLinkage};
 use crate::chain::MultibodyChain;
-use crate::error::{check_non_negative, check_positive, Error, Result};
+use crate::error::{check_finite, check_non_negative, check_positive, Error, Result};
 use crate::kinematics::{forward_kinematics, point_position};
+use crate::spatial::{Scalar, Transform};
 use crate::workspace::Workspace;
 use num_traits::Float;
 
@@ -45,22 +46,27 @@ pub const DEFAULT_DEAD_VOLUME_FRACTION: f64 = 0.1;
 /// assert!(CylinderSpec::builder(0.07, 0.12, 1.0, 1.4).build().is_err()); // rod thicker than bore
 /// # Ok::<(), excavator_dynamics::Error>(())
 /// ```
+///
+/// Generic over the scalar of its numbers (`f64` by default): a spec with a
+/// [`Dual`](crate::spatial::Dual) bore, rod, stroke, dead volume or bulk modulus (start from
+/// [`lift`](Self::lift) and seed a field) gives, through [`HydraulicCylinder::new`], a locked
+/// cylinder whose stiffness $k(l_\ell)$ and potential carry the exact derivative.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CylinderSpec {
+pub struct CylinderSpec<T = f64> {
     /// Bore (piston) diameter $D$, m.
-    pub bore: f64,
+    pub bore: T,
     /// Rod diameter $d < D$, m.
-    pub rod_diameter: f64,
+    pub rod_diameter: T,
     /// Stroke $s$, m.
-    pub stroke: f64,
+    pub stroke: T,
     /// Pin distance fully retracted, $l_{\min}$, m.
-    pub retracted_length: f64,
+    pub retracted_length: T,
     /// Dead volume on the piston side $V_{0p}$, m³.
-    pub dead_volume_piston: f64,
+    pub dead_volume_piston: T,
     /// Dead volume on the rod side $V_{0r}$, m³.
-    pub dead_volume_rod: f64,
+    pub dead_volume_rod: T,
     /// Bulk modulus of the oil $E$, Pa.
-    pub bulk_modulus: f64,
+    pub bulk_modulus: T,
 }
 
 /// Builds a [`CylinderSpec`] from its geometry, with documented defaults for the rest: dead
@@ -115,6 +121,20 @@ impl CylinderSpecBuilder {
 }
 
 impl CylinderSpec {
+    /// The same spec with every number a constant of the scalar `U` (to seed a
+    /// [`Dual`](crate::spatial::Dual) tangent on one of them).
+    pub fn lift<U: Scalar>(&self) -> CylinderSpec<U> {
+        CylinderSpec {
+            bore: U::from_f64(self.bore),
+            rod_diameter: U::from_f64(self.rod_diameter),
+            stroke: U::from_f64(self.stroke),
+            retracted_length: U::from_f64(self.retracted_length),
+            dead_volume_piston: U::from_f64(self.dead_volume_piston),
+            dead_volume_rod: U::from_f64(self.dead_volume_rod),
+            bulk_modulus: U::from_f64(self.bulk_modulus),
+        }
+    }
+
     /// A builder for the cylinder of bore (piston diameter) `bore`, rod diameter
     /// `rod_diameter`, stroke `stroke` and pin distance fully retracted `retracted_length`
     /// (all m), with the defaults of [`CylinderSpecBuilder`].
@@ -133,8 +153,10 @@ impl CylinderSpec {
             bulk_modulus: MINERAL_OIL_BULK_MODULUS,
         }
     }
+}
 
-    /// Checks every field; `name` prefixes the messages.
+impl<T: Scalar> CylinderSpec<T> {
+    /// Checks every field (on its [`value`](Scalar::value)); `name` prefixes the messages.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming the field: a non-positive bore, stroke, retracted
@@ -142,37 +164,44 @@ impl CylinderSpec {
     /// the bore, a non-finite value, a bore or stroke so large that the area or the longest
     /// length overflows.
     pub fn validate(&self, name: &str) -> Result<()> {
-        check_positive(format_args!("{name}.bore"), self.bore)?;
-        check_non_negative(format_args!("{name}.rod_diameter"), self.rod_diameter)?;
-        if self.rod_diameter >= self.bore {
+        let (bore, rod) = (self.bore.value(), self.rod_diameter.value());
+        check_positive(format_args!("{name}.bore"), bore)?;
+        check_non_negative(format_args!("{name}.rod_diameter"), rod)?;
+        if rod >= bore {
             return Err(Error::invalid(
                 format!("{name}.rod_diameter"),
-                self.rod_diameter,
+                rod,
                 "the rod must be thinner than the bore",
             ));
         }
-        check_positive(format_args!("{name}.stroke"), self.stroke)?;
+        check_positive(format_args!("{name}.stroke"), self.stroke.value())?;
         check_positive(
             format_args!("{name}.retracted_length"),
-            self.retracted_length,
+            self.retracted_length.value(),
         )?;
         check_non_negative(
             format_args!("{name}.dead_volume_piston"),
-            self.dead_volume_piston,
+            self.dead_volume_piston.value(),
         )?;
-        check_non_negative(format_args!("{name}.dead_volume_rod"), self.dead_volume_rod)?;
-        check_positive(format_args!("{name}.bulk_modulus"), self.bulk_modulus)?;
-        if !self.piston_area().is_finite() {
+        check_non_negative(
+            format_args!("{name}.dead_volume_rod"),
+            self.dead_volume_rod.value(),
+        )?;
+        check_positive(
+            format_args!("{name}.bulk_modulus"),
+            self.bulk_modulus.value(),
+        )?;
+        if !self.piston_area().value().is_finite() {
             return Err(Error::invalid(
                 format!("{name}.bore"),
-                self.bore,
+                bore,
                 "the piston area overflows",
             ));
         }
-        if !self.max_length().is_finite() {
+        if !self.max_length().value().is_finite() {
             return Err(Error::invalid(
                 format!("{name}.stroke"),
-                self.stroke,
+                self.stroke.value(),
                 "the longest length overflows",
             ));
         }
@@ -180,22 +209,22 @@ impl CylinderSpec {
     }
 
     /// Piston area $A_p = \pi D^2 / 4$, m².
-    pub fn piston_area(&self) -> f64 {
+    pub fn piston_area(&self) -> T {
         cylinder_areas(self.bore, self.rod_diameter)[0]
     }
 
     /// Annulus area $A_r = \pi (D^2 - d^2) / 4$, m².
-    pub fn annulus_area(&self) -> f64 {
+    pub fn annulus_area(&self) -> T {
         cylinder_areas(self.bore, self.rod_diameter)[1]
     }
 
     /// Shortest pin distance $l_{\min}$, m.
-    pub fn min_length(&self) -> f64 {
+    pub fn min_length(&self) -> T {
         self.retracted_length
     }
 
     /// Longest pin distance $l_{\max} = l_{\min} + s$, m.
-    pub fn max_length(&self) -> f64 {
+    pub fn max_length(&self) -> T {
         self.retracted_length + self.stroke
     }
 
@@ -205,14 +234,14 @@ impl CylinderSpec {
     /// [`Error::Unreachable`] if `length` is outside $\lbrack l_{\min}, l_{\max} \rbrack$ (or not
     /// finite); [`Error::InvalidParameter`] if a chamber volume is not positive (an end of
     /// stroke with zero dead volume) or overflows.
-    pub fn chamber_volumes(&self, name: &str, length: f64) -> Result<(f64, f64)> {
+    pub fn chamber_volumes(&self, name: &str, length: T) -> Result<(T, T)> {
         let (lo, hi) = (self.min_length(), self.max_length());
-        if !(length >= lo && length <= hi) {
+        if !(length.value() >= lo.value() && length.value() <= hi.value()) {
             return Err(Error::Unreachable {
                 element: name.to_string(),
-                length,
-                min: lo,
-                max: hi,
+                length: length.value(),
+                min: lo.value(),
+                max: hi.value(),
             });
         }
         let [vp, vr] = chamber_volumes_at(
@@ -221,17 +250,17 @@ impl CylinderSpec {
             [self.dead_volume_piston, self.dead_volume_rod],
             length,
         );
-        if !vp.is_finite() || vp <= 0.0 {
+        if !vp.value().is_finite() || vp.value() <= 0.0 {
             return Err(Error::invalid(
                 format!("{name}.piston_chamber_volume"),
-                vp,
+                vp.value(),
                 "chamber volume must be positive (end of stroke with no dead volume)",
             ));
         }
-        if !vr.is_finite() || vr <= 0.0 {
+        if !vr.value().is_finite() || vr.value() <= 0.0 {
             return Err(Error::invalid(
                 format!("{name}.rod_chamber_volume"),
-                vr,
+                vr.value(),
                 "chamber volume must be positive (end of stroke with no dead volume)",
             ));
         }
@@ -243,14 +272,14 @@ impl CylinderSpec {
     /// # Errors
     /// As [`chamber_volumes`](Self::chamber_volumes); [`Error::InvalidParameter`] naming
     /// `{name}.stiffness` if the stiffness overflows.
-    pub fn stiffness_at(&self, name: &str, length: f64) -> Result<f64> {
+    pub fn stiffness_at(&self, name: &str, length: T) -> Result<T> {
         let (vp, vr) = self.chamber_volumes(name, length)?;
         let areas = cylinder_areas(self.bore, self.rod_diameter);
         let k = oil_spring_stiffness(self.bulk_modulus, areas, [vp, vr]);
-        if !k.is_finite() {
+        if !k.value().is_finite() {
             return Err(Error::invalid(
                 format!("{name}.stiffness"),
-                k,
+                k.value(),
                 "the oil-spring stiffness overflows",
             ));
         }
@@ -316,33 +345,39 @@ pub(crate) fn oil_spring_stiffness<T: Float>(bulk_modulus: T, areas: [T; 2], vol
 /// body through a [`FourBarLinkage`] instead: its length is the closed-form $l(q_k)$ of the
 /// driven joint's angle ([`FourBarLinkage`](crate::elements::FourBarLinkage)), the same spring law acts on it, and its
 /// stiffness $k\,l'^2 + k (l - l_\ell)\,l''$ lands on $B_{kk}$ alone.
+///
+/// **Generic.** The cylinder is generic over the scalar of its numbers (`f64` by default):
+/// built by [`new`](Self::new) or [`with_linkage`](Self::with_linkage) from a
+/// [`CylinderSpec<T>`](CylinderSpec), pins and a locked length in `T`, its stiffness
+/// $k(l_\ell)$ is computed in `T`, and [`potential_at`](Self::potential_at) carries the
+/// exact derivative with respect to any seeded number (the bore, a dead volume, a pin).
 #[derive(Debug, Clone, PartialEq)]
-pub struct HydraulicCylinder {
+pub struct HydraulicCylinder<T = f64> {
     name: String,
-    spec: CylinderSpec,
-    mount: CylinderMount,
-    law: SpringLaw,
+    spec: CylinderSpec<T>,
+    mount: CylinderMount<T>,
+    law: SpringLaw<T>,
 }
 
-impl HydraulicCylinder {
+impl<T: Scalar> HydraulicCylinder<T> {
     /// A cylinder from pin `a` (barrel) to pin `b` (rod end), locked at pin distance
     /// `locked_length`, undamped.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a bad `spec` or non-finite pin; [`Error::Unreachable`] if
     /// `locked_length` is outside the stroke; [`Error::InvalidParameter`] for a non-positive
-    /// chamber volume there.
+    /// chamber volume there. Every number is checked on its [`value`](Scalar::value).
     pub fn new(
         name: impl Into<String>,
-        spec: CylinderSpec,
-        a: Attachment,
-        b: Attachment,
-        locked_length: f64,
+        spec: CylinderSpec<T>,
+        a: Attachment<T>,
+        b: Attachment<T>,
+        locked_length: T,
     ) -> Result<Self> {
         let name = name.into();
         spec.validate(&name)?;
         for v in a.point.to_array().into_iter().chain(b.point.to_array()) {
-            crate::error::check_finite(format_args!("{name}.pin"), v)?;
+            check_finite(format_args!("{name}.pin"), v.value())?;
         }
         let k = spec.stiffness_at(&name, locked_length)?;
         Ok(HydraulicCylinder {
@@ -390,9 +425,9 @@ impl HydraulicCylinder {
     /// As [`new`](Self::new).
     pub fn with_linkage(
         name: impl Into<String>,
-        spec: CylinderSpec,
-        linkage: FourBarLinkage,
-        locked_length: f64,
+        spec: CylinderSpec<T>,
+        linkage: FourBarLinkage<T>,
+        locked_length: T,
     ) -> Result<Self> {
         let (a, b) = (linkage.base_attachment(), linkage.driven_attachment());
         let mut c = Self::new(name, spec, a, b, locked_length)?;
@@ -400,6 +435,107 @@ impl HydraulicCylinder {
         Ok(c)
     }
 
+    /// The same cylinder with a viscous damper of coefficient `damping` (N·s/m, ≥ 0) along it.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a negative or non-finite value.
+    pub fn with_damping(mut self, damping: T) -> Result<Self> {
+        self.law = self.law.with_damping(&self.name, damping)?;
+        Ok(self)
+    }
+
+    /// The element's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The cylinder's geometry and oil.
+    pub fn spec(&self) -> &CylinderSpec<T> {
+        &self.spec
+    }
+    /// Barrel pin.
+    pub fn a(&self) -> Attachment<T> {
+        self.mount.a()
+    }
+    /// Rod-end pin (for a cylinder [through a linkage](Self::with_linkage): the connecting
+    /// link's pin on the driven body).
+    pub fn b(&self) -> Attachment<T> {
+        self.mount.b()
+    }
+    /// The linkage it drives, if it acts [through one](Self::with_linkage).
+    pub fn linkage(&self) -> Option<&FourBarLinkage<T>> {
+        self.mount.linkage()
+    }
+    /// Locked length $l_\ell$ (the spring's free length), m.
+    pub fn locked_length(&self) -> T {
+        self.law.free
+    }
+    /// Oil-spring stiffness at the locked length $k(l_\ell)$, N/m.
+    pub fn stiffness(&self) -> T {
+        self.law.stiffness
+    }
+    /// Damping coefficient, N·s/m.
+    pub fn damping(&self) -> T {
+        self.law.damping
+    }
+
+    pub(crate) fn law(&self) -> &SpringLaw<T> {
+        &self.law
+    }
+
+    /// Locks the cylinder at the pin distance `locked_length` instead, keeping its damping:
+    /// the stiffness $k(l_\ell)$ and the checks are those of [`new`](Self::new). Unchanged on
+    /// error.
+    pub(crate) fn relock(&mut self, locked_length: T) -> Result<()> {
+        let stiffness = self.spec.stiffness_at(&self.name, locked_length)?;
+        self.law.stiffness = stiffness;
+        self.law.free = locked_length;
+        Ok(())
+    }
+
+    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+        self.mount.check(&self.name, chain)
+    }
+
+    /// Potential $\tfrac12 k(l_\ell) (l - l_\ell)^2$ at the frame placements `world_t_frame`
+    /// and coordinates `q` (the length: the pin distance, or the linkage's $l(q_k)$); see
+    /// [`Element::potential_at`](super::Element::potential_at).
+    ///
+    /// # Errors
+    /// [`Error::Unreachable`] for a length outside the stroke; coinciding pins; a linkage that
+    /// cannot be assembled at `q`.
+    pub fn potential_at(&self, world_t_frame: &[Transform<T>], q: &[T]) -> Result<T> {
+        let l = self.mount.length_at(&self.name, world_t_frame, q)?;
+        self.check_stroke(l.value())?;
+        Ok(self.law.potential(l))
+    }
+
+    /// `Ok` if the length `l` is within the stroke $\lbrack l_{\min}, l_{\max}\rbrack$.
+    #[inline(always)]
+    fn check_stroke(&self, l: f64) -> Result<()> {
+        let (lo, hi) = (
+            self.spec.min_length().value(),
+            self.spec.max_length().value(),
+        );
+        if !(l >= lo && l <= hi) {
+            return Err(self.out_of_stroke(l));
+        }
+        Ok(())
+    }
+
+    /// The error of a pin distance `l` outside the stroke (cold path).
+    #[cold]
+    #[inline(never)]
+    fn out_of_stroke(&self, l: f64) -> Error {
+        Error::Unreachable {
+            element: self.name.clone(),
+            length: l,
+            min: self.spec.min_length().value(),
+            max: self.spec.max_length().value(),
+        }
+    }
+}
+
+impl HydraulicCylinder {
     /// A cylinder locked at the pin distance of the pose `q` of `chain`.
     ///
     /// # Errors
@@ -469,10 +605,10 @@ impl HydraulicCylinder {
         let name = name.into();
         spec.validate(&name)?;
         for v in a.point.to_array().into_iter().chain(b.point.to_array()) {
-            crate::error::check_finite(format_args!("{name}.pin"), v)?;
+            check_finite(format_args!("{name}.pin"), v)?;
         }
         for v in q {
-            crate::error::check_finite(format_args!("{name}.pose"), *v)?;
+            check_finite(format_args!("{name}.pose"), *v)?;
         }
         Ok(CylinderAtPose {
             name,
@@ -482,67 +618,6 @@ impl HydraulicCylinder {
             q: q.to_vec(),
             damping: 0.0,
         })
-    }
-
-    /// The same cylinder with a viscous damper of coefficient `damping` (N·s/m, ≥ 0) along it.
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] for a negative or non-finite value.
-    pub fn with_damping(mut self, damping: f64) -> Result<Self> {
-        self.law = self.law.with_damping(&self.name, damping)?;
-        Ok(self)
-    }
-
-    /// The element's name.
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-    /// The cylinder's geometry and oil.
-    pub fn spec(&self) -> &CylinderSpec {
-        &self.spec
-    }
-    /// Barrel pin.
-    pub fn a(&self) -> Attachment {
-        self.mount.a()
-    }
-    /// Rod-end pin (for a cylinder [through a linkage](Self::with_linkage): the connecting
-    /// link's pin on the driven body).
-    pub fn b(&self) -> Attachment {
-        self.mount.b()
-    }
-    /// The linkage it drives, if it acts [through one](Self::with_linkage).
-    pub fn linkage(&self) -> Option<&FourBarLinkage> {
-        self.mount.linkage()
-    }
-    /// Locked length $l_\ell$ (the spring's free length), m.
-    pub fn locked_length(&self) -> f64 {
-        self.law.free
-    }
-    /// Oil-spring stiffness at the locked length $k(l_\ell)$, N/m.
-    pub fn stiffness(&self) -> f64 {
-        self.law.stiffness
-    }
-    /// Damping coefficient, N·s/m.
-    pub fn damping(&self) -> f64 {
-        self.law.damping
-    }
-
-    pub(crate) fn law(&self) -> &SpringLaw {
-        &self.law
-    }
-
-    /// Locks the cylinder at the pin distance `locked_length` instead, keeping its damping:
-    /// the stiffness $k(l_\ell)$ and the checks are those of [`new`](Self::new). Unchanged on
-    /// error.
-    pub(crate) fn relock(&mut self, locked_length: f64) -> Result<()> {
-        let stiffness = self.spec.stiffness_at(&self.name, locked_length)?;
-        self.law.stiffness = stiffness;
-        self.law.free = locked_length;
-        Ok(())
-    }
-
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
-        self.mount.check(&self.name, chain)
     }
 
     /// Its length at the kinematics of `ws` (pose `q`): the pin distance or the linkage's
@@ -565,23 +640,8 @@ impl HydraulicCylinder {
         need: Need<'_>,
     ) -> Result<Measured> {
         let m = self.mount.measure(&self.name, chain, ws, q, sc, need)?;
-        let (l, lo, hi) = (m.value, self.spec.min_length(), self.spec.max_length());
-        if !(l >= lo && l <= hi) {
-            return Err(self.out_of_stroke(l));
-        }
+        self.check_stroke(m.value)?;
         Ok(m)
-    }
-
-    /// The error of a pin distance `l` outside the stroke (cold path).
-    #[cold]
-    #[inline(never)]
-    fn out_of_stroke(&self, l: f64) -> Error {
-        Error::Unreachable {
-            element: self.name.clone(),
-            length: l,
-            min: self.spec.min_length(),
-            max: self.spec.max_length(),
-        }
     }
 }
 

@@ -4,7 +4,8 @@
 use super::Attachment;
 use crate::chain::{JointKind, MultibodyChain};
 use crate::error::{check_finite, check_positive, Error, Result};
-use crate::spatial::Vec3;
+use crate::spatial::{Scalar, Vec3};
+use num_traits::Float;
 
 /// Which of the two assemblies of a four-bar loop (see [`FourBarLinkage`]):
 /// the orientation of the triangle rocker pivot $R$, driven pin $K$, rocker–link joint $J$
@@ -28,22 +29,24 @@ impl LinkageBranch {
 }
 
 /// The pins and links of a four-bar linkage driven by a cylinder: what a user writes (frame
-/// coordinates, m), resolved against a chain by [`FourBarLinkage::new`].
+/// coordinates, m), resolved against a chain by [`FourBarLinkage::new`]. Generic over the
+/// scalar of its numbers (`f64` by default), so that a pin or a link length can carry a
+/// [`Dual`](crate::spatial::Dual) tangent.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FourBarSpec {
+pub struct FourBarSpec<T = f64> {
     /// The driven frame $B$ (the bucket): its joint must be revolute. The linkage's ground is
     /// its parent frame $A$ (the arm; the world if it has none).
     pub driven_frame: usize,
     /// The cylinder's barrel pin $C$, in the parent frame.
-    pub base_pin: [f64; 3],
+    pub base_pin: [T; 3],
     /// The rocker's (guide link's) pivot $R$, in the parent frame.
-    pub rocker_pivot: [f64; 3],
+    pub rocker_pivot: [T; 3],
     /// Rocker length $l_r = \lvert J - R\rvert$ (pivot to the rod-end pin $J$), m.
-    pub rocker_length: f64,
+    pub rocker_length: T,
     /// Connecting-link length $l_c = \lvert J - K\rvert$, m.
-    pub link_length: f64,
+    pub link_length: T,
     /// The connecting link's pin $K$ on the driven body, in the driven frame.
-    pub driven_pin: [f64; 3],
+    pub driven_pin: [T; 3],
     /// The assembly of the loop.
     pub branch: LinkageBranch,
 }
@@ -134,17 +137,21 @@ pub struct FourBarSpec {
 /// assert!(e.to_string().contains("short cannot be assembled"));
 /// # Ok::<(), excavator_dynamics::Error>(())
 /// ```
+///
+/// Generic over the scalar of its geometry (`f64` by default): [`length_at`](Self::length_at)
+/// is the length in any [`Scalar`], [`at`](Self::at) (`f64`) adds the derivatives in closed
+/// form by the same closure of the loop.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FourBarLinkage {
+pub struct FourBarLinkage<T = f64> {
     name: String,
-    spec: FourBarSpec,
+    spec: FourBarSpec<T>,
     coordinate: usize,
     ground: Option<usize>,
     /// $C$, $R$ and $K_0$ in the plane, about the joint origin.
-    base: [f64; 2],
-    pivot: [f64; 2],
-    pin0: [f64; 2],
-    sigma: f64,
+    base: [T; 2],
+    pivot: [T; 2],
+    pin0: [T; 2],
+    sigma: T,
 }
 
 /// The linkage at one joint angle: the cylinder's length and its derivatives, and the
@@ -167,37 +174,50 @@ pub struct FourBarState {
 }
 
 #[inline(always)]
-fn perp(x: [f64; 2]) -> [f64; 2] {
+fn perp<T: Float>(x: [T; 2]) -> [T; 2] {
     [-x[1], x[0]]
 }
 #[inline(always)]
-fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+fn dot<T: Float>(a: [T; 2], b: [T; 2]) -> T {
     a[0] * b[0] + a[1] * b[1]
 }
 #[inline(always)]
-fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+fn cross<T: Float>(a: [T; 2], b: [T; 2]) -> T {
     a[0] * b[1] - a[1] * b[0]
 }
 #[inline(always)]
-fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+fn sub<T: Float>(a: [T; 2], b: [T; 2]) -> [T; 2] {
     [a[0] - b[0], a[1] - b[1]]
+}
+
+/// The loop closed at one joint angle (what [`FourBarLinkage::at`] and
+/// [`FourBarLinkage::length_at`] share): the driven pin $K$, the rocker–link joint $J$,
+/// $u = J - R$, $v = J - K$, $\Delta = u \times v$ and $\sin\mu$.
+struct Closure<T> {
+    k: [T; 2],
+    j: [T; 2],
+    u: [T; 2],
+    v: [T; 2],
+    det: T,
+    sin_mu: T,
 }
 
 /// Below this $\lvert\sin\mu\rvert$ the linkage is at a dead centre.
 const DEAD_CENTRE: f64 = 1e-8;
 
-impl FourBarLinkage {
+impl<T: Scalar> FourBarLinkage<T> {
     /// The linkage `spec` on `chain`, named `name` (its errors carry the name).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming the field (`name.driven_frame`, `name.rocker_pivot`,
     /// …): a driven frame out of range or whose joint is not revolute, a non-finite point, a
     /// non-positive length, a point off the plane of the linkage (its distance from the
-    /// driven pin's plane above $10^{-9}$ of the linkage's size).
+    /// driven pin's plane above $10^{-9}$ of the linkage's size); each number checked on its
+    /// [`value`](Scalar::value).
     pub fn new<C: MultibodyChain + ?Sized>(
         name: impl Into<String>,
         chain: &C,
-        spec: FourBarSpec,
+        spec: FourBarSpec<T>,
     ) -> Result<Self> {
         let name = name.into();
         let f = spec.driven_frame;
@@ -225,23 +245,29 @@ impl FourBarLinkage {
             ("driven_pin", spec.driven_pin),
         ] {
             for v in p {
-                check_finite(format_args!("{name}.{field}"), v)?;
+                check_finite(format_args!("{name}.{field}"), v.value())?;
             }
         }
-        check_positive(format_args!("{name}.rocker_length"), spec.rocker_length)?;
-        check_positive(format_args!("{name}.link_length"), spec.link_length)?;
+        check_positive(
+            format_args!("{name}.rocker_length"),
+            spec.rocker_length.value(),
+        )?;
+        check_positive(format_args!("{name}.link_length"), spec.link_length.value())?;
         // The joint's placement in the parent (P, t) and its axis e = P a in the parent frame.
-        let placement = chain.parent_t_joint(f);
-        let e = placement.transform_vector(joint.axis);
-        let e = e.scale(1.0 / e.norm());
+        let placement = chain.parent_t_joint(f).cast::<T>();
+        let e = placement.transform_vector(joint.axis.cast::<T>());
+        let e = e.scale(T::one() / e.norm());
         // A basis of the plane: e1 ⟂ e (from the coordinate axis least aligned with e),
         // e2 = e × e1, so that a turn by q about e rotates (e1, e2) coordinates by q.
         let trial = [Vec3::unit_x(), Vec3::unit_y(), Vec3::unit_z()]
             .into_iter()
-            .min_by(|a, b| a.dot(e).abs().total_cmp(&b.dot(e).abs()))
+            .min_by(|a, b| {
+                let (a, b) = (a.dot(e).value().abs(), b.dot(e).value().abs());
+                a.total_cmp(&b)
+            })
             .expect("three axes");
         let e1 = trial - e.scale(trial.dot(e));
-        let e1 = e1.scale(1.0 / e1.norm());
+        let e1 = e1.scale(T::one() / e1.norm());
         let e2 = e.cross(e1);
         let origin = placement.translation;
         let c = Vec3::from_array(spec.base_pin) - origin;
@@ -250,11 +276,12 @@ impl FourBarLinkage {
         let k = placement
             .rotation
             .mul_vec(Vec3::from_array(spec.driven_pin));
-        let size = 1.0 + c.norm() + r.norm() + k.norm() + spec.rocker_length + spec.link_length;
+        let size =
+            T::one() + c.norm() + r.norm() + k.norm() + spec.rocker_length + spec.link_length;
         let plane = k.dot(e);
         for (field, p) in [("base_pin", c), ("rocker_pivot", r)] {
-            let off = p.dot(e) - plane;
-            if off.abs() > 1e-9 * size {
+            let off = (p.dot(e) - plane).value();
+            if off.abs() > 1e-9 * size.value() {
                 return Err(Error::invalid(
                     format!("{name}.{field}"),
                     off,
@@ -262,7 +289,7 @@ impl FourBarLinkage {
                 ));
             }
         }
-        let flat = |p: Vec3| [p.dot(e1), p.dot(e2)];
+        let flat = |p: Vec3<T>| [p.dot(e1), p.dot(e2)];
         Ok(FourBarLinkage {
             name,
             spec,
@@ -271,7 +298,7 @@ impl FourBarLinkage {
             base: flat(c),
             pivot: flat(r),
             pin0: flat(k),
-            sigma: spec.branch.sign(),
+            sigma: T::from_f64(spec.branch.sign()),
         })
     }
 
@@ -281,7 +308,7 @@ impl FourBarLinkage {
     }
 
     /// What it was built from.
-    pub fn spec(&self) -> &FourBarSpec {
+    pub fn spec(&self) -> &FourBarSpec<T> {
         &self.spec
     }
 
@@ -292,7 +319,7 @@ impl FourBarLinkage {
     }
 
     /// The cylinder's barrel pin $C$ as an attachment on the [ground frame](Self::ground_frame).
-    pub fn base_attachment(&self) -> Attachment {
+    pub fn base_attachment(&self) -> Attachment<T> {
         Attachment {
             frame: self.ground,
             point: Vec3::from_array(self.spec.base_pin),
@@ -300,7 +327,7 @@ impl FourBarLinkage {
     }
 
     /// The connecting link's pin $K$ as an attachment on the driven frame.
-    pub fn driven_attachment(&self) -> Attachment {
+    pub fn driven_attachment(&self) -> Attachment<T> {
         Attachment::on_frame(
             self.spec.driven_frame,
             Vec3::from_array(self.spec.driven_pin),
@@ -330,16 +357,25 @@ impl FourBarLinkage {
         }
     }
 
-    /// The cylinder length and its first and second derivatives at joint angle `angle` (rad),
-    /// in closed form.
+    /// The cylinder length $l(q) = \lvert J - C\rvert$ at joint angle `angle` (rad), in any
+    /// [`Scalar`]: the value of [`at`](Self::at) by the same closure of the loop, without the
+    /// derivatives (with a [`Dual`](crate::spatial::Dual) angle or geometry, its tangent is
+    /// the exact derivative).
     ///
     /// # Errors
-    /// [`Error::Linkage`] naming the linkage when the loop cannot close at `angle`, is at a
-    /// dead centre, or `angle` is not finite.
+    /// As [`at`](Self::at) (tested on the values).
     #[inline]
-    pub fn at(&self, angle: f64) -> Result<FourBarState> {
-        if !angle.is_finite() {
-            return Err(self.fails(angle, "the joint angle is not finite"));
+    pub fn length_at(&self, angle: T) -> Result<T> {
+        let closure = self.close(angle)?;
+        self.cylinder_length(angle, closure.j)
+    }
+
+    /// Closes the loop at `angle`: $K(q)$, the circle intersection $J$ and the transmission
+    /// angle (checked on the values).
+    #[inline(always)]
+    fn close(&self, angle: T) -> Result<Closure<T>> {
+        if !angle.value().is_finite() {
+            return Err(self.fails(angle.value(), "the joint angle is not finite"));
         }
         let (lr, lc) = (self.spec.rocker_length, self.spec.link_length);
         let (s, c) = angle.sin_cos();
@@ -349,15 +385,15 @@ impl FourBarLinkage {
         ];
         let d = sub(k, self.pivot);
         let dd = dot(d, d);
-        if dd.is_nan() || dd <= 1e-24 * (lr * lr + lc * lc) {
-            return Err(self.fails(angle, "the driven pin meets the rocker pivot"));
+        if dd.value().is_nan() || dd.value() <= 1e-24 * (lr * lr + lc * lc).value() {
+            return Err(self.fails(angle.value(), "the driven pin meets the rocker pivot"));
         }
         let dn = dd.sqrt();
-        let a = (lr * lr - lc * lc + dd) / (2.0 * dn);
+        let a = (lr * lr - lc * lc + dd) / (T::from_f64(2.0) * dn);
         let h2 = lr * lr - a * a;
-        if h2.is_nan() || h2 < 0.0 {
+        if h2.value().is_nan() || h2.value() < 0.0 {
             return Err(self.fails(
-                angle,
+                angle.value(),
                 "the loop cannot close (the pins are farther apart than the links reach)",
             ));
         }
@@ -371,12 +407,66 @@ impl FourBarLinkage {
         let v = sub(j, k);
         let det = cross(u, v);
         let sin_mu = det / (lr * lc);
-        if sin_mu.is_nan() || sin_mu.abs() <= DEAD_CENTRE {
+        if sin_mu.value().is_nan() || sin_mu.value().abs() <= DEAD_CENTRE {
             return Err(self.fails(
-                angle,
+                angle.value(),
                 "dead centre (rocker and connecting link aligned): the cylinder cannot move the joint",
             ));
         }
+        Ok(Closure {
+            k,
+            j,
+            u,
+            v,
+            det,
+            sin_mu,
+        })
+    }
+
+    /// $l = \lvert J - C\rvert$ for the rocker–link joint `j` (checked positive on the value).
+    #[inline(always)]
+    fn cylinder_length(&self, angle: T, j: [T; 2]) -> Result<T> {
+        let w = sub(j, self.base);
+        let l = dot(w, w).sqrt();
+        if l.value().is_nan() || l.value() <= 0.0 {
+            return Err(self.fails(
+                angle.value(),
+                "the rod-end pin meets the cylinder's base pin",
+            ));
+        }
+        Ok(l)
+    }
+
+    /// The error of a pose where the linkage fails (cold path).
+    #[cold]
+    #[inline(never)]
+    fn fails(&self, angle: f64, reason: &'static str) -> Error {
+        Error::Linkage {
+            linkage: self.name.clone(),
+            angle,
+            reason,
+        }
+    }
+}
+
+impl FourBarLinkage {
+    /// The cylinder length and its first and second derivatives at joint angle `angle` (rad),
+    /// in closed form.
+    ///
+    /// # Errors
+    /// [`Error::Linkage`] naming the linkage when the loop cannot close at `angle`, is at a
+    /// dead centre, or `angle` is not finite.
+    #[inline]
+    pub fn at(&self, angle: f64) -> Result<FourBarState> {
+        let Closure {
+            k,
+            j,
+            u,
+            v,
+            det,
+            sin_mu,
+        } = self.close(angle)?;
+        let lr = self.spec.rocker_length;
         let k1 = perp(k);
         let k2 = [-k[0], -k[1]];
         let up = perp(u);
@@ -389,11 +479,8 @@ impl FourBarLinkage {
             (r1 * v[1] + r2 * up[0]) / det,
             (-r1 * v[0] + r2 * up[1]) / det,
         ];
+        let l = self.cylinder_length(angle, j)?;
         let w = sub(j, self.base);
-        let l = dot(w, w).sqrt();
-        if l.is_nan() || l <= 0.0 {
-            return Err(self.fails(angle, "the rod-end pin meets the cylinder's base pin"));
-        }
         let l1 = dot(w, j1) / l;
         let l2 = (dot(j1, j1) + dot(w, j2) - l1 * l1) / l;
         Ok(FourBarState {
@@ -404,16 +491,5 @@ impl FourBarLinkage {
             rocker_ratio: cross(u, j1) / (lr * lr),
             transmission_sine: sin_mu,
         })
-    }
-
-    /// The error of a pose where the linkage fails (cold path).
-    #[cold]
-    #[inline(never)]
-    fn fails(&self, angle: f64, reason: &'static str) -> Error {
-        Error::Linkage {
-            linkage: self.name.clone(),
-            angle,
-            reason,
-        }
     }
 }

@@ -38,7 +38,7 @@
 use super::{Attachment, ElementScratch, FourBarLinkage};
 use crate::chain::MultibodyChain;
 use crate::error::{check_non_negative, Error, Result};
-use crate::spatial::Vec3;
+use crate::spatial::{Scalar, Transform, Vec3};
 use crate::workspace::Workspace;
 use core::ops::Range;
 
@@ -331,36 +331,92 @@ pub(crate) fn linkage_length(
     })
 }
 
-/// A linear spring-damper on a scalar measure: $V = \tfrac12 k (s - s_0)^2$, damping force
-/// $-c\,\dot s$. Every method reads the measure's gradient (and Hessian) on `sc.coords` only.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct SpringLaw {
-    pub(crate) stiffness: f64,
-    pub(crate) free: f64,
-    pub(crate) damping: f64,
+/// Distance $l = \lvert p_b - p_a\rvert$ of two attachment points at the frame placements
+/// `world_t_frame` (after each frame's joint, as
+/// [`frame_transforms`](crate::kinematics::frame_transforms) gives), in any [`Scalar`]: the
+/// value [`distance`] computes, by the same operations.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] if the points coincide (tested on the values, as [`distance`]).
+#[inline(always)]
+pub(crate) fn distance_at<T: Scalar>(
+    name: &str,
+    world_t_frame: &[Transform<T>],
+    a: &Attachment<T>,
+    b: &Attachment<T>,
+) -> Result<T> {
+    let pa = a.position_in(world_t_frame);
+    let pb = b.position_in(world_t_frame);
+    let l2 = (pb - pa).norm_squared();
+    if coincide(
+        l2.value(),
+        1.0 + pa.norm_squared().value() + pb.norm_squared().value(),
+    ) {
+        return Err(coinciding(name, l2.value().sqrt()));
+    }
+    Ok(l2.sqrt())
 }
 
-impl SpringLaw {
+/// World height $z$ (positive down) of an attachment point at the frame placements
+/// `world_t_frame`, in any [`Scalar`] (the value of [`height`]).
+#[inline(always)]
+pub(crate) fn height_at<T: Scalar>(world_t_frame: &[Transform<T>], a: &Attachment<T>) -> T {
+    a.position_in(world_t_frame).z
+}
+
+/// Coordinate `k` itself, in any [`Scalar`] (the value of [`coordinate`]).
+#[inline(always)]
+pub(crate) fn coordinate_at<T: Scalar>(q: &[T], k: usize) -> T {
+    q[k]
+}
+
+/// The length $l(q_k)$ of a cylinder driving `linkage`, at the angle of its driven joint in
+/// `q`, in any [`Scalar`] (the value of [`linkage_length`]).
+///
+/// # Errors
+/// [`Error::Linkage`] where the loop cannot close or is at a dead centre.
+#[inline(always)]
+pub(crate) fn linkage_length_at<T: Scalar>(linkage: &FourBarLinkage<T>, q: &[T]) -> Result<T> {
+    linkage.length_at(q[linkage.coordinate()])
+}
+
+/// A linear spring-damper on a scalar measure: $V = \tfrac12 k (s - s_0)^2$, damping force
+/// $-c\,\dot s$. Generic over the scalar so that a parameter (a stiffness, a free length) can
+/// carry a tangent; the `f64` instance's methods read the measure's gradient (and Hessian) on
+/// `sc.coords` only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SpringLaw<T = f64> {
+    pub(crate) stiffness: T,
+    pub(crate) free: T,
+    pub(crate) damping: T,
+}
+
+impl<T: Scalar> SpringLaw<T> {
     /// An undamped spring of stiffness `stiffness` relaxed at `free`.
-    pub(crate) fn undamped(stiffness: f64, free: f64) -> Self {
+    pub(crate) fn undamped(stiffness: T, free: T) -> Self {
         SpringLaw {
             stiffness,
             free,
-            damping: 0.0,
+            damping: T::zero(),
         }
     }
 
-    /// The same law with damping coefficient `damping` (≥ 0, finite; `name` prefixes the field
-    /// in the error).
-    pub(crate) fn with_damping(self, name: &str, damping: f64) -> Result<Self> {
-        check_non_negative(format_args!("{name}.damping"), damping)?;
+    /// The same law with damping coefficient `damping` (≥ 0, finite, checked on its
+    /// [`value`](Scalar::value); `name` prefixes the field in the error).
+    pub(crate) fn with_damping(self, name: &str, damping: T) -> Result<Self> {
+        check_non_negative(format_args!("{name}.damping"), damping.value())?;
         Ok(SpringLaw { damping, ..self })
     }
 
-    pub(crate) fn potential(&self, s: f64) -> f64 {
-        0.5 * self.stiffness * (s - self.free) * (s - self.free)
+    /// The potential $V = \tfrac12 k (s - s_0)^2$ at the measure `s`: the one definition of
+    /// every elastic element's energy (see [`Element::potential_at`](super::Element::potential_at)).
+    #[inline(always)]
+    pub(crate) fn potential(&self, s: T) -> T {
+        T::from_f64(0.5) * self.stiffness * (s - self.free) * (s - self.free)
     }
+}
 
+impl SpringLaw {
     /// `grad += k (s − s0) ∇s`.
     pub(crate) fn add_gradient(&self, s: f64, sc: &ElementScratch, grad: &mut [f64]) {
         let f = self.stiffness * (s - self.free);

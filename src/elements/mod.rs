@@ -65,40 +65,56 @@ pub use support::SupportSpring;
 
 use crate::chain::MultibodyChain;
 use crate::error::Result;
+use crate::spatial::{Scalar, Transform};
 use crate::workspace::Workspace;
 use measure::{Measured, Need, SpringLaw};
 
-/// One force element (see the [module documentation](self)).
+/// One force element (see the [module documentation](self)), generic over the scalar of its
+/// numbers (`f64` by default). A point force (user closures, no potential) is `f64` for every
+/// `T`.
 #[derive(Debug, Clone)]
-pub enum Element {
+pub enum Element<T = f64> {
     /// A spring-damper between two points.
-    PointSpring(PointSpring),
+    PointSpring(PointSpring<T>),
     /// A vertical support spring-damper (tyre, outrigger).
-    Support(SupportSpring),
+    Support(SupportSpring<T>),
     /// A spring-damper on one coordinate.
-    JointSpring(JointSpring),
+    JointSpring(JointSpring<T>),
     /// A locked hydraulic cylinder.
-    Cylinder(HydraulicCylinder),
+    Cylinder(HydraulicCylinder<T>),
     /// An external point force.
     PointForce(PointForce),
 }
 
-macro_rules! impl_from {
-    ($($v:ident($t:ty)),*) => {$(
-        impl From<$t> for Element {
-            fn from(e: $t) -> Self {
-                Element::$v(e)
-            }
-        }
-    )*};
+impl<T: Scalar> From<PointSpring<T>> for Element<T> {
+    fn from(e: PointSpring<T>) -> Self {
+        Element::PointSpring(e)
+    }
 }
-impl_from!(
-    PointSpring(PointSpring),
-    Support(SupportSpring),
-    JointSpring(JointSpring),
-    Cylinder(HydraulicCylinder),
-    PointForce(PointForce)
-);
+
+impl<T: Scalar> From<SupportSpring<T>> for Element<T> {
+    fn from(e: SupportSpring<T>) -> Self {
+        Element::Support(e)
+    }
+}
+
+impl<T: Scalar> From<JointSpring<T>> for Element<T> {
+    fn from(e: JointSpring<T>) -> Self {
+        Element::JointSpring(e)
+    }
+}
+
+impl<T: Scalar> From<HydraulicCylinder<T>> for Element<T> {
+    fn from(e: HydraulicCylinder<T>) -> Self {
+        Element::Cylinder(e)
+    }
+}
+
+impl<T: Scalar> From<PointForce> for Element<T> {
+    fn from(e: PointForce) -> Self {
+        Element::PointForce(e)
+    }
+}
 
 /// What [`MechanicalSystem::add_element`](crate::system::MechanicalSystem::add_element)
 /// accepts: an element (anything that is `Into<Element>`), or a description that is completed
@@ -124,7 +140,7 @@ impl IntoElement for CylinderAtPose {
     }
 }
 
-impl Element {
+impl<T: Scalar> Element<T> {
     /// The element's name.
     pub fn name(&self) -> &str {
         match self {
@@ -150,6 +166,35 @@ impl Element {
         }
     }
 
+    /// Elastic potential $V_e$, J, at the world placements `world_t_frame` of every frame
+    /// (after its joint, as [`frame_transforms`](crate::kinematics::frame_transforms) gives
+    /// them for `q`) and the coordinates `q`, in any [`Scalar`]: the one definition of the
+    /// element's energy. A ground attachment is in world coordinates, a joint spring reads
+    /// `q`, a point force has none (0). With [`Dual`](crate::spatial::Dual) coordinates its
+    /// tangent is the exact directional derivative of $V_e$ (nested: the second), with a
+    /// [`Dual`](crate::spatial::Dual) parameter of the element the exact parameter
+    /// derivative. [`potential`](Element::potential) is this at the `f64` placements of a
+    /// workspace.
+    ///
+    /// # Errors
+    /// Geometry errors: coinciding points, a cylinder out of stroke, a linkage that cannot be
+    /// assembled (all tested on the values).
+    ///
+    /// # Panics
+    /// If a frame or coordinate of the element is out of range of `world_t_frame` or `q`
+    /// ([`check`](Self::check) against the chain first).
+    pub fn potential_at(&self, world_t_frame: &[Transform<T>], q: &[T]) -> Result<T> {
+        match self {
+            Element::PointSpring(e) => e.potential_at(world_t_frame),
+            Element::Support(e) => Ok(e.potential_at(world_t_frame)),
+            Element::JointSpring(e) => Ok(e.potential_at(q)),
+            Element::Cylinder(e) => e.potential_at(world_t_frame, q),
+            Element::PointForce(_) => Ok(T::zero()),
+        }
+    }
+}
+
+impl Element {
     /// The spring law and its measure (gradient, and what `need` asks, into `sc`); `None` for a
     /// point force.
     #[inline(always)]
@@ -170,21 +215,20 @@ impl Element {
         })
     }
 
-    /// Elastic potential $V_e(q)$, J.
+    /// Elastic potential $V_e(q)$, J: [`potential_at`](Self::potential_at) at the frame
+    /// placements of the forward kinematics on `ws` (`chain` and `sc` are not needed for the
+    /// value; they stay for the symmetry with the other evaluations).
     ///
     /// # Errors
     /// Geometry errors: coinciding points, a cylinder out of stroke.
     pub fn potential<C: MultibodyChain + ?Sized>(
         &self,
-        chain: &C,
+        _chain: &C,
         ws: &Workspace,
         q: &[f64],
-        sc: &mut ElementScratch,
+        _sc: &mut ElementScratch,
     ) -> Result<f64> {
-        Ok(match self.measure(chain, ws, q, sc, Need::Gradient)? {
-            Some((m, law)) => law.potential(m.value),
-            None => 0.0,
-        })
+        self.potential_at(&ws.world_t_frame, q)
     }
 
     /// `grad += ∂V_e/∂q`.

@@ -3,25 +3,26 @@
 //! ([`HydraulicCylinder`](super::HydraulicCylinder)) and the pressure-state actuator
 //! ([`HydraulicActuator`](crate::hydraulics::HydraulicActuator)).
 
-use super::measure::{distance, linkage_length, Measured, Need};
+use super::measure::{distance, distance_at, linkage_length, linkage_length_at, Measured, Need};
 use super::{Attachment, ElementScratch, FourBarLinkage};
 use crate::chain::MultibodyChain;
 use crate::error::Result;
+use crate::spatial::{Scalar, Transform};
 use crate::workspace::Workspace;
 
 /// A cylinder's mount: its length is the pin distance $\lvert p_b - p_a\rvert$ or the
-/// linkage's closed-form $l(q_k)$.
+/// linkage's closed-form $l(q_k)$ (generic over the scalar of its geometry).
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) enum CylinderMount {
+pub(crate) enum CylinderMount<T = f64> {
     /// Barrel pin `a`, rod-end pin `b`.
-    Pins(Attachment, Attachment),
+    Pins(Attachment<T>, Attachment<T>),
     /// The cylinder drives the linkage's body.
-    Linkage(Box<FourBarLinkage>),
+    Linkage(Box<FourBarLinkage<T>>),
 }
 
-impl CylinderMount {
+impl<T: Scalar> CylinderMount<T> {
     /// Barrel pin (a linkage's barrel pin).
-    pub(crate) fn a(&self) -> Attachment {
+    pub(crate) fn a(&self) -> Attachment<T> {
         match self {
             CylinderMount::Pins(a, _) => *a,
             CylinderMount::Linkage(l) => l.base_attachment(),
@@ -29,7 +30,7 @@ impl CylinderMount {
     }
 
     /// Rod-end pin (a linkage's connecting-link pin on the driven body).
-    pub(crate) fn b(&self) -> Attachment {
+    pub(crate) fn b(&self) -> Attachment<T> {
         match self {
             CylinderMount::Pins(_, b) => *b,
             CylinderMount::Linkage(l) => l.driven_attachment(),
@@ -37,7 +38,7 @@ impl CylinderMount {
     }
 
     /// The linkage, if the cylinder acts through one.
-    pub(crate) fn linkage(&self) -> Option<&FourBarLinkage> {
+    pub(crate) fn linkage(&self) -> Option<&FourBarLinkage<T>> {
         match self {
             CylinderMount::Pins(..) => None,
             CylinderMount::Linkage(l) => Some(l),
@@ -52,6 +53,25 @@ impl CylinderMount {
         }
     }
 
+    /// The length at the frame placements `world_t_frame` and coordinates `q`, in any
+    /// [`Scalar`], unchecked against a stroke (the value of [`measure`](Self::measure)).
+    ///
+    /// # Errors
+    /// Coinciding pins; a linkage that cannot be assembled at `q`.
+    pub(crate) fn length_at(
+        &self,
+        name: &str,
+        world_t_frame: &[Transform<T>],
+        q: &[T],
+    ) -> Result<T> {
+        match self {
+            CylinderMount::Pins(a, b) => distance_at(name, world_t_frame, a, b),
+            CylinderMount::Linkage(l) => linkage_length_at(l, q),
+        }
+    }
+}
+
+impl CylinderMount {
     /// The length at the kinematics of `ws` (pose `q`), unchecked against a stroke.
     ///
     /// # Errors

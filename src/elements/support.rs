@@ -1,10 +1,10 @@
 //! [`SupportSpring`]: a tyre or outrigger, a vertical spring-damper to the ground.
 
-use super::measure::{height, Measured, Need, SpringLaw};
+use super::measure::{height, height_at, Measured, Need, SpringLaw};
 use super::{Attachment, ElementScratch};
 use crate::chain::MultibodyChain;
 use crate::error::{check_finite, check_non_negative, Result};
-use crate::spatial::Vec3;
+use crate::spatial::{Scalar, Transform, Vec3};
 use crate::workspace::Workspace;
 
 /// A vertical spring-damper from a point $p$ of a frame to the ground (a tyre or an outrigger):
@@ -16,32 +16,34 @@ use crate::workspace::Workspace;
 /// $\nabla V = k (z_p - z_0) J_z$, $B_e = k J_z J_z^{\mathsf T} + k (z_p - z_0) H_z$,
 /// $C_e = c J_z J_z^{\mathsf T}$, where $J_z$, $H_z$ are the z rows of the point's Jacobian and
 /// Hessian.
+///
+/// Generic over the scalar of its numbers (`f64` by default), as [`PointSpring`](super::PointSpring).
 #[derive(Debug, Clone, PartialEq)]
-pub struct SupportSpring {
+pub struct SupportSpring<T = f64> {
     name: String,
-    at: Attachment,
-    law: SpringLaw,
+    at: Attachment<T>,
+    law: SpringLaw<T>,
 }
 
-impl SupportSpring {
+impl<T: Scalar> SupportSpring<T> {
     /// A support under the point `point` of frame `frame`, stiffness `stiffness` (N/m, ≥ 0),
     /// unloaded when the point is at height `free_height` (m, z down), undamped.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a negative stiffness or a
-    /// non-finite number.
+    /// non-finite number (each checked on its [`value`](Scalar::value)).
     pub fn new(
         name: impl Into<String>,
         frame: usize,
-        point: Vec3,
-        stiffness: f64,
-        free_height: f64,
+        point: Vec3<T>,
+        stiffness: T,
+        free_height: T,
     ) -> Result<Self> {
         let name = name.into();
-        check_non_negative(format_args!("{name}.stiffness"), stiffness)?;
-        check_finite(format_args!("{name}.free_height"), free_height)?;
+        check_non_negative(format_args!("{name}.stiffness"), stiffness.value())?;
+        check_finite(format_args!("{name}.free_height"), free_height.value())?;
         for v in point.to_array() {
-            check_finite(format_args!("{name}.point"), v)?;
+            check_finite(format_args!("{name}.point"), v.value())?;
         }
         Ok(SupportSpring {
             name,
@@ -54,7 +56,7 @@ impl SupportSpring {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a negative or non-finite value.
-    pub fn with_damping(mut self, damping: f64) -> Result<Self> {
+    pub fn with_damping(mut self, damping: T) -> Result<Self> {
         self.law = self.law.with_damping(&self.name, damping)?;
         Ok(self)
     }
@@ -64,36 +66,44 @@ impl SupportSpring {
         &self.name
     }
     /// The supported point.
-    pub fn attachment(&self) -> Attachment {
+    pub fn attachment(&self) -> Attachment<T> {
         self.at
     }
     /// Stiffness $k$, N/m.
-    pub fn stiffness(&self) -> f64 {
+    pub fn stiffness(&self) -> T {
         self.law.stiffness
     }
     /// Height $z_0$ of the unloaded spring, m (z down).
-    pub fn free_height(&self) -> f64 {
+    pub fn free_height(&self) -> T {
         self.law.free
     }
     /// Damping coefficient $c$, N·s/m.
-    pub fn damping(&self) -> f64 {
+    pub fn damping(&self) -> T {
         self.law.damping
     }
 
-    pub(crate) fn law(&self) -> &SpringLaw {
+    pub(crate) fn law(&self) -> &SpringLaw<T> {
         &self.law
     }
 
+    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+        self.at.check(&self.name, chain)
+    }
+
+    /// Potential $\tfrac12 k (z_p - z_0)^2$ at the frame placements `world_t_frame` (see
+    /// [`Element::potential_at`](super::Element::potential_at)).
+    pub fn potential_at(&self, world_t_frame: &[Transform<T>]) -> T {
+        self.law.potential(height_at(world_t_frame, &self.at))
+    }
+}
+
+impl SupportSpring {
     /// Sets the free height $z_0$ (m, z down), checked as in [`new`](Self::new); unchanged on
     /// error.
     pub(crate) fn set_free_height(&mut self, free_height: f64) -> Result<()> {
         check_finite(format_args!("{}.free_height", self.name), free_height)?;
         self.law.free = free_height;
         Ok(())
-    }
-
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
-        self.at.check(&self.name, chain)
     }
 
     #[inline(always)]
