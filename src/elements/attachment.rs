@@ -36,7 +36,7 @@ impl<T: Scalar> Attachment<T> {
 
     /// Checks the two ends `a` and `b` of the element `name` (as [`check`](Self::check), the
     /// fields named `name.a` and `name.b`).
-    pub(crate) fn check_pair<C: MultibodyChain + ?Sized>(
+    pub(crate) fn check_pair<S: Scalar, C: MultibodyChain<S> + ?Sized>(
         name: &str,
         a: &Attachment<T>,
         b: &Attachment<T>,
@@ -47,7 +47,11 @@ impl<T: Scalar> Attachment<T> {
     }
 
     /// Checks the point is finite and the frame exists in `chain`; `name` prefixes the message.
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, name: &str, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(
+        &self,
+        name: &str,
+        chain: &C,
+    ) -> Result<()> {
         for (i, v) in self.point.to_array().iter().enumerate() {
             if !v.value().is_finite() {
                 return Err(Error::invalid(
@@ -80,6 +84,14 @@ impl<T: Scalar> Attachment<T> {
         match self.frame {
             Some(f) => world_t_frame[f].transform_point(self.point),
             None => self.point,
+        }
+    }
+
+    /// The attachment's values ([`Scalar::value`] of the point's coordinates).
+    pub(crate) fn values(&self) -> Attachment {
+        Attachment {
+            frame: self.frame,
+            point: self.point.map(T::value),
         }
     }
 }

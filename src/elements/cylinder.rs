@@ -485,6 +485,15 @@ impl<T: Scalar> HydraulicCylinder<T> {
     /// Locks the cylinder at the pin distance `locked_length` instead, keeping its damping:
     /// the stiffness $k(l_\ell)$ and the checks are those of [`new`](Self::new). Unchanged on
     /// error.
+    /// Its length at the frame placements `world_t_frame` (pose `q`): the pin distance or the
+    /// linkage's $l(q_k)$, unchecked against the stroke.
+    ///
+    /// # Errors
+    /// A linkage that cannot be assembled at `q`.
+    pub(crate) fn length_at(&self, world_t_frame: &[Transform<T>], q: &[T]) -> Result<T> {
+        self.mount.length_at(&self.name, world_t_frame, q)
+    }
+
     pub(crate) fn relock(&mut self, locked_length: T) -> Result<()> {
         let stiffness = self.spec.stiffness_at(&self.name, locked_length)?;
         self.law.stiffness = stiffness;
@@ -492,7 +501,7 @@ impl<T: Scalar> HydraulicCylinder<T> {
         Ok(())
     }
 
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(&self, chain: &C) -> Result<()> {
         self.mount.check(&self.name, chain)
     }
 
@@ -618,15 +627,6 @@ impl HydraulicCylinder {
             q: q.to_vec(),
             damping: 0.0,
         })
-    }
-
-    /// Its length at the kinematics of `ws` (pose `q`): the pin distance or the linkage's
-    /// $l(q_k)$, unchecked against the stroke. Allocates nothing.
-    ///
-    /// # Errors
-    /// A linkage that cannot be assembled at `q`.
-    pub(crate) fn length(&self, ws: &Workspace, q: &[f64]) -> Result<f64> {
-        self.mount.length(ws, q)
     }
 
     /// Its length (gradient/Hessian into `sc`), checked against the stroke.

@@ -35,7 +35,7 @@ use super::point_force::add_point_force;
 use super::Attachment;
 use crate::chain::MultibodyChain;
 use crate::error::{check_non_negative, check_positive, Error, Result};
-use crate::spatial::Vec3;
+use crate::spatial::{Scalar, Vec3};
 use crate::workspace::Workspace;
 use std::sync::Arc;
 
@@ -297,7 +297,7 @@ impl PointLoad {
         self.at
     }
 
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(&self, chain: &C) -> Result<()> {
         self.at.check(&self.name, chain)
     }
 

@@ -68,7 +68,7 @@ impl<T: Scalar> JointSpring<T> {
         &self.law
     }
 
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(&self, chain: &C) -> Result<()> {
         if self.coordinate >= chain.dof() {
             return Err(Error::invalid(
                 format!("{}.coordinate", self.name),

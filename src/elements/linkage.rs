@@ -214,7 +214,7 @@ impl<T: Scalar> FourBarLinkage<T> {
     /// non-positive length, a point off the plane of the linkage (its distance from the
     /// driven pin's plane above $10^{-9}$ of the linkage's size); each number checked on its
     /// [`value`](Scalar::value).
-    pub fn new<C: MultibodyChain + ?Sized>(
+    pub fn new<C: MultibodyChain<T> + ?Sized>(
         name: impl Into<String>,
         chain: &C,
         spec: FourBarSpec<T>,
@@ -254,7 +254,7 @@ impl<T: Scalar> FourBarLinkage<T> {
         )?;
         check_positive(format_args!("{name}.link_length"), spec.link_length.value())?;
         // The joint's placement in the parent (P, t) and its axis e = P a in the parent frame.
-        let placement = chain.parent_t_joint(f).cast::<T>();
+        let placement = *chain.parent_t_joint(f);
         let e = placement.transform_vector(joint.axis.cast::<T>());
         let e = e.scale(T::one() / e.norm());
         // A basis of the plane: e1 ⟂ e (from the coordinate axis least aligned with e),
@@ -344,7 +344,7 @@ impl<T: Scalar> FourBarLinkage<T> {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming `name.driven_frame`.
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(&self, chain: &C) -> Result<()> {
         let f = self.spec.driven_frame;
         if f < chain.n_frames() && chain.coordinate_of_frame(f) == Some(self.coordinate) {
             Ok(())

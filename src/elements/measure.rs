@@ -392,6 +392,15 @@ pub(crate) struct SpringLaw<T = f64> {
 }
 
 impl<T: Scalar> SpringLaw<T> {
+    /// The law's values ([`Scalar::value`] of each number).
+    pub(crate) fn values(&self) -> SpringLaw {
+        SpringLaw {
+            stiffness: self.stiffness.value(),
+            free: self.free.value(),
+            damping: self.damping.value(),
+        }
+    }
+
     /// An undamped spring of stiffness `stiffness` relaxed at `free`.
     pub(crate) fn undamped(stiffness: T, free: T) -> Self {
         SpringLaw {

@@ -49,7 +49,7 @@ mod scratch;
 mod support;
 
 pub use attachment::Attachment;
-pub(crate) use cylinder::{chamber_volumes_at, cylinder_areas, oil_spring_stiffness};
+pub(crate) use cylinder::{chamber_volumes_at, cylinder_areas};
 pub use cylinder::{
     CylinderAtPose, CylinderSpec, CylinderSpecBuilder, HydraulicCylinder,
     DEFAULT_DEAD_VOLUME_FRACTION, MINERAL_OIL_BULK_MODULUS,
@@ -119,17 +119,18 @@ impl<T: Scalar> From<PointForce> for Element<T> {
 /// What [`MechanicalSystem::add_element`](crate::system::MechanicalSystem::add_element)
 /// accepts: an element (anything that is `Into<Element>`), or a description that is completed
 /// against the system's chain when it is added ([`CylinderAtPose`], locked at its pose there).
-pub trait IntoElement {
+/// `T` is the scalar of the system (`f64` by default).
+pub trait IntoElement<T: Scalar = f64> {
     /// The element on `chain`.
     ///
     /// # Errors
     /// Whatever completing the element against `chain` finds (a cylinder out of stroke at its
     /// pose, a pose of the wrong length).
-    fn into_element<C: MultibodyChain + ?Sized>(self, chain: &C) -> Result<Element>;
+    fn into_element<C: MultibodyChain<T> + ?Sized>(self, chain: &C) -> Result<Element<T>>;
 }
 
-impl<T: Into<Element>> IntoElement for T {
-    fn into_element<C: MultibodyChain + ?Sized>(self, _chain: &C) -> Result<Element> {
+impl<T: Scalar, E: Into<Element<T>>> IntoElement<T> for E {
+    fn into_element<C: MultibodyChain<T> + ?Sized>(self, _chain: &C) -> Result<Element<T>> {
         Ok(self.into())
     }
 }
@@ -156,7 +157,7 @@ impl<T: Scalar> Element<T> {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming the element's field.
-    pub fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+    pub fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(&self, chain: &C) -> Result<()> {
         match self {
             Element::PointSpring(e) => e.check(chain),
             Element::Support(e) => e.check(chain),

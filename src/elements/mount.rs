@@ -46,7 +46,11 @@ impl<T: Scalar> CylinderMount<T> {
     }
 
     /// Checks the mount against `chain` (the pins' frames; the linkage's driven frame).
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, name: &str, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(
+        &self,
+        name: &str,
+        chain: &C,
+    ) -> Result<()> {
         match self {
             CylinderMount::Pins(a, b) => Attachment::check_pair(name, a, b, chain),
             CylinderMount::Linkage(l) => l.check(chain),

@@ -75,7 +75,7 @@ use super::measure::{coincide, Measured, SpringLaw};
 use super::{Attachment, Element, ElementScratch};
 use crate::chain::{segments_of_frames, JointKind, MultibodyChain};
 use crate::error::Result;
-use crate::spatial::{Mat3, Motion, Transform, Vec3};
+use crate::spatial::{Mat3, Motion, Scalar, Transform, Vec3};
 use crate::workspace::Workspace;
 
 /// The elements of a system compiled for the right-hand side (see the
@@ -92,11 +92,13 @@ pub(crate) struct ForcePlan {
 
 impl ForcePlan {
     /// Adds `element`, the system's element number `index`, to the plan.
-    pub(crate) fn add<C: MultibodyChain + ?Sized>(
+    /// A system over dual numbers compiles the elements' values (its right-hand side is not
+    /// evaluated; the plan is kept only so that the system has one shape for every scalar).
+    pub(crate) fn add<S: Scalar, C: MultibodyChain<S> + ?Sized>(
         &mut self,
         chain: &C,
         index: usize,
-        element: &Element,
+        element: &Element<S>,
     ) {
         let hinge = match element {
             Element::Support(e) => {
@@ -105,13 +107,13 @@ impl ForcePlan {
                     self.others.push(index);
                     return;
                 };
-                let (point, law) = (e.attachment().point, e.law());
+                let (point, law) = (e.attachment().values().point, e.law().values());
                 match self.supports.iter_mut().find(|g| g.frame == frame) {
-                    Some(g) => g.add(point, law),
+                    Some(g) => g.add(point, &law),
                     None => {
                         let segment = segments_of_frames(chain)[frame];
                         let mut g = SupportGroup::new(frame, segment);
-                        g.add(point, law);
+                        g.add(point, &law);
                         self.supports.push(g);
                     }
                 }
@@ -119,13 +121,15 @@ impl ForcePlan {
             }
             Element::PointSpring(e) => {
                 let free = [f64::NEG_INFINITY, f64::INFINITY];
-                HingeDistance::compile(chain, index, e.a(), e.b(), *e.law(), free)
+                let (a, b) = (e.a().values(), e.b().values());
+                HingeDistance::compile(chain, index, a, b, e.law().values(), free)
             }
             // Through a linkage: already a function of one angle, evaluated on its own.
             Element::Cylinder(e) if e.linkage().is_some() => None,
             Element::Cylinder(e) => {
-                let stroke = [e.spec().min_length(), e.spec().max_length()];
-                HingeDistance::compile(chain, index, e.a(), e.b(), *e.law(), stroke)
+                let stroke = [e.spec().min_length().value(), e.spec().max_length().value()];
+                let (a, b) = (e.a().values(), e.b().values());
+                HingeDistance::compile(chain, index, a, b, e.law().values(), stroke)
             }
             Element::JointSpring(_) | Element::PointForce(_) => None,
         };
@@ -140,7 +144,7 @@ impl ForcePlan {
     /// them: the plan is then the one compiled from the changed elements, bit for bit, provided
     /// their attachments and the fixed placements between their frames are those it was
     /// compiled with. Allocates nothing.
-    pub(crate) fn refresh_laws(&mut self, elements: &[Element]) {
+    pub(crate) fn refresh_laws<S: Scalar>(&mut self, elements: &[Element<S>]) {
         for g in &mut self.supports {
             g.stiffness = Moments::zero();
             g.damping = Moments::zero();
@@ -150,14 +154,14 @@ impl ForcePlan {
             if let Element::Support(e) = e {
                 let at = e.attachment();
                 if let Some(g) = self.supports.iter_mut().find(|g| Some(g.frame) == at.frame) {
-                    g.add(at.point, e.law());
+                    g.add(at.values().point, &e.law().values());
                 }
             }
         }
         for h in &mut self.hinges {
             match &elements[h.element] {
-                Element::PointSpring(e) => h.law = *e.law(),
-                Element::Cylinder(e) => h.law = *e.law(),
+                Element::PointSpring(e) => h.law = e.law().values(),
+                Element::Cylinder(e) => h.law = e.law().values(),
                 _ => {}
             }
         }
@@ -244,7 +248,7 @@ struct HingeDistance {
 impl HingeDistance {
     /// The closed form of the distance from `a` to `b`, if one revolute coordinate separates
     /// their frames.
-    fn compile<C: MultibodyChain + ?Sized>(
+    fn compile<S: Scalar, C: MultibodyChain<S> + ?Sized>(
         chain: &C,
         element: usize,
         a: Attachment,
@@ -279,7 +283,7 @@ impl HingeDistance {
         // The joint frame before its rotation, in the near point's frame: the fixed offsets.
         let compose = |path: &[usize]| {
             path.iter().fold(Transform::identity(), |t, &i| {
-                t.compose(chain.parent_t_joint(i))
+                t.compose(&chain.parent_t_joint(i).map(S::value))
             })
         };
         let pre = compose(&pre_path);
@@ -288,7 +292,7 @@ impl HingeDistance {
         let offsets: f64 = pre_path
             .iter()
             .chain(&post_path)
-            .map(|&i| chain.parent_t_joint(i).translation.norm())
+            .map(|&i| chain.parent_t_joint(i).translation.map(S::value).norm())
             .sum();
         // The number of frames above the far one (its index, in a serial chain).
         let depth = core::iter::successors(chain.parent(far_frame), |&i| chain.parent(i)).count();
@@ -361,7 +365,7 @@ impl HingeDistance {
 /// The frames on the path down from `top` (exclusive; `None`: the world) to `bottom`
 /// (inclusive), top first (empty if `top` is `bottom`); `None` if `top` is not an ancestor of
 /// `bottom`.
-fn fixed_path_down<C: MultibodyChain + ?Sized>(
+fn fixed_path_down<S: Scalar, C: MultibodyChain<S> + ?Sized>(
     chain: &C,
     top: Option<usize>,
     bottom: usize,

@@ -3,7 +3,7 @@
 use super::Attachment;
 use crate::chain::MultibodyChain;
 use crate::error::{Error, Result};
-use crate::spatial::Vec3;
+use crate::spatial::{Scalar, Vec3};
 use crate::workspace::Workspace;
 use std::sync::Arc;
 
@@ -96,7 +96,7 @@ impl PointForce {
         &self.law
     }
 
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(&self, chain: &C) -> Result<()> {
         self.at.check(&self.name, chain)
     }
 

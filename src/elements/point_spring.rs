@@ -89,7 +89,7 @@ impl<T: Scalar> PointSpring<T> {
         &self.law
     }
 
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(&self, chain: &C) -> Result<()> {
         Attachment::check_pair(&self.name, &self.a, &self.b, chain)
     }
 

@@ -86,7 +86,7 @@ impl<T: Scalar> SupportSpring<T> {
         &self.law
     }
 
-    pub(crate) fn check<C: MultibodyChain + ?Sized>(&self, chain: &C) -> Result<()> {
+    pub(crate) fn check<S: Scalar, C: MultibodyChain<S> + ?Sized>(&self, chain: &C) -> Result<()> {
         self.at.check(&self.name, chain)
     }
 
@@ -95,17 +95,20 @@ impl<T: Scalar> SupportSpring<T> {
     pub fn potential_at(&self, world_t_frame: &[Transform<T>]) -> T {
         self.law.potential(height_at(world_t_frame, &self.at))
     }
-}
 
-impl SupportSpring {
     /// Sets the free height $z_0$ (m, z down), checked as in [`new`](Self::new); unchanged on
     /// error.
-    pub(crate) fn set_free_height(&mut self, free_height: f64) -> Result<()> {
-        check_finite(format_args!("{}.free_height", self.name), free_height)?;
+    pub(crate) fn set_free_height(&mut self, free_height: T) -> Result<()> {
+        check_finite(
+            format_args!("{}.free_height", self.name),
+            free_height.value(),
+        )?;
         self.law.free = free_height;
         Ok(())
     }
+}
 
+impl SupportSpring {
     #[inline(always)]
     pub(crate) fn measure<C: MultibodyChain + ?Sized>(
         &self,

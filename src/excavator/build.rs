@@ -6,11 +6,9 @@ use crate::chain::{Joint, RigidBody, SerialChain, SerialChainBuilder};
 use crate::elements::{
     Attachment, CylinderSpec, Element, FourBarLinkage, FourBarSpec, HydraulicCylinder,
 };
-use crate::error::{Error, Result};
-use crate::machine::{Machine, Support, SupportedMachine};
+use crate::error::Result;
+use crate::machine::{Support, SupportedMachine};
 use crate::spatial::{rot_z, Scalar, Transform, Vec3};
-use crate::workspace::Workspace;
-use num_traits::Float;
 
 /// Frame indices of the excavator's chain (see [`Excavator`](super::Excavator)).
 pub mod frames {
@@ -69,7 +67,7 @@ impl CylinderId {
     }
 
     /// Its parameters in `p`.
-    pub fn params(self, p: &ExcavatorParams) -> &CylinderParams {
+    pub fn params<T>(self, p: &ExcavatorParams<T>) -> &CylinderParams<T> {
         match self {
             CylinderId::Boom => &p.boom_cylinder,
             CylinderId::Arm => &p.arm_cylinder,
@@ -82,7 +80,7 @@ impl CylinderId {
 /// motion), in the order of [`frames`]: identity for the base frames, $T(O_2)R_z(\psi)$ for
 /// the platform, $T(O_3)$, $T(l_3 e_x)$, $T(l_4 e_x)$ for boom, arm and bucket. Generic so that
 /// the exact sensitivities (crate::sensitivity) place the frames with dual numbers.
-pub(crate) fn frame_offsets<T: Scalar>(
+fn frame_offsets<T: Scalar>(
     slew_bearing: [T; 3],
     boom_foot: [T; 3],
     boom_length: T,
@@ -103,7 +101,7 @@ pub(crate) fn frame_offsets<T: Scalar>(
 }
 
 /// The joints of the chain's frames, in the order of [`frames`].
-pub(crate) fn frame_joints() -> [Joint; 7] {
+fn frame_joints() -> [Joint; 7] {
     [
         Joint::prismatic(Vec3::unit_z()),
         Joint::revolute(Vec3::unit_x()),
@@ -166,7 +164,7 @@ fn chain_with<T: Scalar>(
 /// The equivalent single cylinder of `count` identical cylinders in parallel: areas and dead
 /// volumes scale by $n$ (diameters by $\sqrt n$), so $k = nE(A_p^2/V_p + A_r^2/V_r)$. Returns
 /// `(bore, rod, [dead_volume_piston, dead_volume_rod])`; generic for the exact sensitivities.
-pub(crate) fn parallel_equivalent<T: Float>(
+fn parallel_equivalent<T: Scalar>(
     bore: T,
     rod: T,
     dead_volumes: [T; 2],
@@ -181,7 +179,7 @@ pub(crate) fn parallel_equivalent<T: Float>(
 }
 
 /// The [`CylinderSpec`] of the [`parallel_equivalent`] of `c`.
-pub(crate) fn cylinder_spec(c: &CylinderParams, bulk_modulus: f64) -> CylinderSpec {
+pub(crate) fn cylinder_spec<T: Scalar>(c: &CylinderParams<T>, bulk_modulus: T) -> CylinderSpec<T> {
     let (bore, rod, dead) = parallel_equivalent(
         c.bore,
         c.rod,
@@ -215,13 +213,27 @@ fn bucket_body<T: Scalar>(p: &ExcavatorParams<T>) -> RigidBody<T> {
     p.bucket.rigid_body().combined(&p.payload.rigid_body())
 }
 
+/// The excavator of the (unvalidated) set `p` at `pose` as a machine on supports, validated
+/// first ([`ExcavatorParams::validate`] of the values, [`Pose::validate`]): what
+/// [`Excavator::new`](super::Excavator::new) builds for `f64`, and
+/// [`sensitivity`](crate::sensitivity) for dual numbers.
+pub(crate) fn machine_of<T: Scalar>(
+    p: &ExcavatorParams<T>,
+    pose: &Pose,
+) -> Result<SupportedMachine<SerialChain<T>, T>> {
+    p.values().validate()?;
+    pose.validate()?;
+    build_machine(p, pose)
+}
+
 /// The excavator as a machine on supports: the chain levelled on one [`Support`] per support
 /// (on the undercarriage, [`SupportedMachine`] finds the loads and free heights), then the three
-/// [`HydraulicCylinder`]s locked at the pose.
-pub(crate) fn build_machine(
-    p: &ExcavatorParams,
+/// [`HydraulicCylinder`]s locked at the pose. The one definition of the machine, for every
+/// scalar.
+pub(crate) fn build_machine<T: Scalar>(
+    p: &ExcavatorParams<T>,
     pose: &Pose,
-) -> Result<SupportedMachine<SerialChain>> {
+) -> Result<SupportedMachine<SerialChain<T>, T>> {
     let chain = build_chain(p, pose)?;
     let q0 = pose.locked_q();
     let supports = p.supports.iter().enumerate().map(|(i, s)| {
@@ -243,7 +255,7 @@ pub(crate) fn build_machine(
             (CylinderId::Bucket, BucketDrive::Linkage(l)) => {
                 let linkage = FourBarLinkage::new(
                     BUCKET_LINKAGE,
-                    machine.system().chain(),
+                    machine.chain(),
                     FourBarSpec {
                         driven_frame: fb,
                         base_pin: c.base_pin,
@@ -254,7 +266,7 @@ pub(crate) fn build_machine(
                         branch: l.branch,
                     },
                 )?;
-                let locked = linkage.at(q0[linkage.coordinate()])?.length;
+                let locked = linkage.length_at(T::from_f64(q0[linkage.coordinate()]))?;
                 HydraulicCylinder::with_linkage(id.name(), spec, linkage, locked)?
             }
             _ => {
@@ -262,7 +274,8 @@ pub(crate) fn build_machine(
                     Attachment::on_frame(fa, Vec3::from_array(c.base_pin)),
                     Attachment::on_frame(fb, Vec3::from_array(c.rod_pin)),
                 );
-                let locked = pin_distance(machine.levelled_kinematics(), a, b);
+                let x = machine.levelled_placements();
+                let locked = (b.position_in(x) - a.position_in(x)).norm();
                 HydraulicCylinder::new(id.name(), spec, a, b, locked)?
             }
         };
@@ -297,24 +310,13 @@ pub(crate) fn repose_machine(
                 (frames::BUCKET, offsets[frames::BUCKET], bucket_body(p)),
             ])
         },
-        |ws, cylinders| {
+        |placements, cylinders| {
             for e in cylinders {
                 if let Element::Cylinder(e) = e {
-                    e.relock(e.length(ws, &q0)?)?;
+                    e.relock(e.length_at(placements, &q0)?)?;
                 }
             }
             Ok(())
         },
     )
-}
-
-/// The distance of two pins at the pose of `ws`.
-fn pin_distance(ws: &Workspace, a: Attachment, b: Attachment) -> f64 {
-    (b.position(ws) - a.position(ws)).norm()
-}
-
-/// The error of a stance that cannot carry the machine (the machine layer's, with the
-/// excavator's support count).
-pub(crate) fn tipping_error(p: &ExcavatorParams) -> Error {
-    crate::machine::tipping_error(p.supports.len())
 }

@@ -53,9 +53,8 @@ mod params;
 mod pose;
 mod slewing;
 
-pub(crate) use crate::machine::{even_loads, loads_from_multipliers};
 pub use analysis::{run_analysis, AnalysisOptions, AnalysisReport, StepperChoice};
-pub(crate) use build::{frame_joints, frame_offsets, parallel_equivalent, tipping_error};
+pub(crate) use build::machine_of;
 pub use build::{frames, CylinderId, BUCKET_LINKAGE};
 pub use layout::{diagonal_stance, BaseStiffness};
 pub use model::Excavator;

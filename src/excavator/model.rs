@@ -1,6 +1,6 @@
 //! [`Excavator`]: the validated BTH-600 model (chain, supports, cylinders) at a pose.
 
-use super::build::{build_machine, repose_machine, CylinderId};
+use super::build::{machine_of, repose_machine, CylinderId};
 use super::params::{BodyParams, ExcavatorParams};
 use super::pose::Pose;
 use crate::chain::{Joint, MultibodyChain, RigidBody, SerialChain};
@@ -50,9 +50,7 @@ impl Excavator {
     /// machine would tip at the pose; [`Error::Unreachable`](crate::Error::Unreachable) naming
     /// the cylinder whose pin distance at the pose is not within its stroke.
     pub fn new(params: ExcavatorParams, pose: Pose) -> Result<Excavator> {
-        params.validate()?;
-        pose.validate()?;
-        let machine = build_machine(&params, &pose)?;
+        let machine = machine_of(&params, &pose)?;
         Ok(Excavator {
             params,
             pose,

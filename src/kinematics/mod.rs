@@ -22,8 +22,8 @@ mod point_motion;
 
 pub use acceleration::{frame_angular_motion, point_acceleration_bias};
 pub(crate) use forward::{
-    add_projected_point_jacobian, chain_placements, check_workspace, check_workspace_and_q,
-    coordinate_moving, forward_kinematics_with, joint_sin_cos,
+    add_projected_point_jacobian, check_workspace, check_workspace_and_q, coordinate_moving,
+    forward_kinematics_with, joint_sin_cos,
 };
 
 pub use forward::{

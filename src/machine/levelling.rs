@@ -4,41 +4,41 @@
 use crate::chain::MultibodyChain;
 use crate::elements::{Element, SupportSpring};
 use crate::error::{Error, Result};
-use crate::kinematics::forward_kinematics;
-use crate::spatial::Vec3;
-use crate::workspace::Workspace;
+use crate::kinematics::frame_transforms;
+use crate::spatial::{Scalar, Transform, Vec3};
 use num_traits::Float;
 
 /// A tyre or an outrigger before levelling: a vertical spring-damper under the point `point` of
-/// frame `frame` ([`SupportSpring`]); its free height is what levelling finds.
+/// frame `frame` ([`SupportSpring`]); its free height is what levelling finds. Its numbers are
+/// of the scalar `T` (`f64` by default), as the machine's.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Support {
+pub struct Support<T = f64> {
     /// The element's name.
     pub name: String,
     /// The frame carrying the supported point (the chassis).
     pub frame: usize,
     /// The supported point in that frame, m.
-    pub point: Vec3,
+    pub point: Vec3<T>,
     /// Vertical stiffness, N/m (> 0).
-    pub stiffness: f64,
+    pub stiffness: T,
     /// Vertical damping, N·s/m (≥ 0).
-    pub damping: f64,
+    pub damping: T,
 }
 
-impl Support {
+impl<T: Scalar> Support<T> {
     /// An undamped support of stiffness `stiffness` (N/m) under `point` of frame `frame`.
-    pub fn new(name: impl Into<String>, frame: usize, point: Vec3, stiffness: f64) -> Self {
+    pub fn new(name: impl Into<String>, frame: usize, point: Vec3<T>, stiffness: T) -> Self {
         Support {
             name: name.into(),
             frame,
             point,
             stiffness,
-            damping: 0.0,
+            damping: T::zero(),
         }
     }
 
     /// The same support with the damping `damping` (N·s/m).
-    pub fn with_damping(mut self, damping: f64) -> Self {
+    pub fn with_damping(mut self, damping: T) -> Self {
         self.damping = damping;
         self
     }
@@ -50,11 +50,12 @@ impl Support {
     /// Those of [`SupportSpring::new`] and [`SupportSpring::with_damping`]; a stiffness that is
     /// not positive ([`Error::InvalidParameter`] naming `<name>.stiffness`): a support without
     /// stiffness carries no load.
-    pub(crate) fn spring(&self) -> Result<SupportSpring> {
-        if self.stiffness.is_nan() || self.stiffness <= 0.0 {
+    pub(crate) fn spring(&self) -> Result<SupportSpring<T>> {
+        let k = self.stiffness.value();
+        if k.is_nan() || k <= 0.0 {
             return Err(Error::invalid(
                 format!("{}.stiffness", self.name),
-                self.stiffness,
+                k,
                 "a support must be stiff (> 0) to carry a load",
             ));
         }
@@ -63,49 +64,54 @@ impl Support {
             self.frame,
             self.point,
             self.stiffness,
-            0.0,
+            T::zero(),
         )?
         .with_damping(self.damping)
     }
 }
 
-/// The scratch of levelling: a kinematics workspace (left at the levelled configuration after
-/// [`Levelling::level`], for the caller's other elements) and the supports' load directions.
+/// The scratch of levelling: the frame placements (left at the levelled configuration after
+/// [`Levelling::level`], for the caller's other elements), the configuration in the machine's
+/// scalar, and the supports' load directions.
 #[derive(Debug, Clone)]
-pub(crate) struct Levelling {
-    ws: Workspace,
-    grads: Vec<[f64; 3]>,
+pub(crate) struct Levelling<T: Scalar = f64> {
+    placements: Vec<Transform<T>>,
+    q: Vec<T>,
+    grads: Vec<[T; 3]>,
 }
 
-impl Levelling {
+impl<T: Scalar> Levelling<T> {
     /// The scratch for `supports` supports under `chain`.
-    pub(crate) fn new<C: MultibodyChain + ?Sized>(chain: &C, supports: usize) -> Self {
+    pub(crate) fn new<C: MultibodyChain<T> + ?Sized>(chain: &C, supports: usize) -> Self {
         Levelling {
-            ws: Workspace::new(chain),
-            grads: vec![[0.0; 3]; supports],
+            placements: vec![Transform::identity(); chain.n_frames()],
+            q: vec![T::zero(); chain.dof()],
+            grads: vec![[T::zero(); 3]; supports],
         }
     }
 
-    /// The kinematics of the configuration of the last [`level`](Self::level).
-    pub(crate) fn kinematics(&self) -> &Workspace {
-        &self.ws
+    /// The frame placements at the configuration of the last [`level`](Self::level) (those of
+    /// [`frame_transforms`]).
+    pub(crate) fn placements(&self) -> &[Transform<T>] {
+        &self.placements
     }
 
     /// Levels the machine `chain` at `q`: the loads $F_i$ of the support elements `supports`
     /// (every one an [`Element::Support`]) into `loads`, and each support's free height
-    /// $z_{i0} = z_i(q) - s F_i/k_i$ set. Allocates nothing.
+    /// $z_{i0} = z_i(q) - s F_i/k_i$ set. The same code for every scalar: in dual numbers the
+    /// loads and free heights carry their derivatives. Allocates nothing.
     ///
     /// # Errors
     /// Bad `q`; [`Error::InvalidParameter`] naming `gravity` if it has no component along z,
     /// or `supports` if the weight acts outside the support polygon (the machine tips);
     /// [`Error::DimensionMismatch`] if `supports` and `loads` differ in length from the
     /// scratch.
-    pub(crate) fn level<C: MultibodyChain + ?Sized>(
+    pub(crate) fn level<C: MultibodyChain<T> + ?Sized>(
         &mut self,
         chain: &C,
         q: &[f64],
-        supports: &mut [Element],
-        loads: &mut [f64],
+        supports: &mut [Element<T>],
+        loads: &mut [T],
     ) -> Result<()> {
         let n = self.grads.len();
         if supports.len() != n || loads.len() != n {
@@ -115,39 +121,43 @@ impl Levelling {
                 found: supports.len().min(loads.len()),
             });
         }
-        forward_kinematics(chain, &mut self.ws, q)?;
+        crate::error::check_finite_slice("q", q, self.q.len())?;
+        for (a, &b) in self.q.iter_mut().zip(q) {
+            *a = T::from_f64(b);
+        }
+        frame_transforms(chain, &self.q, &mut self.placements);
         let g = chain.gravity().z;
-        if g.is_nan() || g == 0.0 {
+        if g.value().is_nan() || g.value() == 0.0 {
             return Err(Error::invalid(
                 "gravity",
-                g,
+                g.value(),
                 "supports carry the weight along z: gravity needs a z component",
             ));
         }
         // The weight along z and the centre of mass of the whole machine.
-        let (mut mass, mut moment) = (0.0, Vec3::zeros());
+        let (mut mass, mut moment) = (T::zero(), Vec3::<T>::zeros());
         for f in 0..chain.n_frames() {
             let body = chain.body(f);
-            if body.mass != 0.0 {
-                mass += body.mass;
-                let c = self.ws.world_t_frame(f).transform_point(body.com);
+            if !body.mass.is_exact_zero() {
+                mass = mass + body.mass;
+                let c = self.placements[f].transform_point(body.com);
                 moment += c.scale(body.mass);
             }
         }
-        let c = moment.scale(1.0 / mass);
+        let c = moment.scale(mass.recip());
         for (e, gi) in supports.iter().zip(self.grads.iter_mut()) {
-            let p = support(e)?.attachment().position(&self.ws);
-            *gi = [1.0, p.x - c.x, p.y - c.y];
+            let p = support(e)?.attachment().position_in(&self.placements);
+            *gi = [T::one(), p.x - c.x, p.y - c.y];
         }
-        let lambda =
-            even_loads(&self.grads, [mass * g.abs(), 0.0, 0.0]).ok_or_else(|| tipping_error(n))?;
-        let s = g.signum();
+        let lambda = even_loads(&self.grads, [mass * g.abs(), T::zero(), T::zero()])
+            .ok_or_else(|| tipping_error(n))?;
+        let s = T::from_f64(g.value().signum());
         for ((e, gi), f) in supports.iter_mut().zip(&self.grads).zip(loads.iter_mut()) {
             *f = support_load(&lambda, gi);
             let Element::Support(spring) = e else {
                 unreachable!("checked above")
             };
-            let z = spring.attachment().position(&self.ws).z;
+            let z = spring.attachment().position_in(&self.placements).z;
             spring.set_free_height(z - s * *f / spring.stiffness())?;
         }
         Ok(())
@@ -155,7 +165,7 @@ impl Levelling {
 }
 
 /// The [`SupportSpring`] of a support element.
-fn support(e: &Element) -> Result<&SupportSpring> {
+fn support<T: Scalar>(e: &Element<T>) -> Result<&SupportSpring<T>> {
     match e {
         Element::Support(s) => Ok(s),
         other => Err(Error::invalid(
@@ -174,11 +184,6 @@ pub(crate) fn tipping_error(supports: usize) -> Error {
         supports as f64,
         "the weight acts outside the support polygon at this pose: the machine tips",
     )
-}
-
-/// The loads $F_i = 1/(\lambda\cdot g_i)$ of the dual optimum $\lambda$.
-pub(crate) fn loads_from_multipliers<T: Float>(grads: &[[T; 3]], lambda: &[T; 3]) -> Vec<T> {
-    grads.iter().map(|gi| support_load(lambda, gi)).collect()
 }
 
 /// The load $F_i = 1/(\lambda\cdot g_i)$ of one support of gradient `gi`.
@@ -315,7 +320,7 @@ mod tests {
             [1.0, -2.0, -1.0],
         ];
         let l = even_loads(&corners, [100.0, 0.0, 0.0]).unwrap();
-        for f in loads_from_multipliers(&corners, &l) {
+        for f in corners.iter().map(|g| support_load(&l, g)) {
             assert!((f - 25.0).abs() < 1e-12, "{f}");
         }
         assert!(even_loads(&corners, [100.0, 250.0, 0.0]).is_none());

@@ -82,7 +82,6 @@ mod supported;
 
 pub use exposure::{seat_exposure, ExposureRun, Harmonic, PeriodicLoad, SeatExposure};
 pub use levelling::Support;
-pub(crate) use levelling::{even_loads, loads_from_multipliers, tipping_error};
 pub(crate) use resonance::resonance_entries;
 pub use resonance::resonance_report;
 pub use response::{point_frf, with_point_force, PointFrf, ResponseAxes};

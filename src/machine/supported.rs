@@ -5,14 +5,19 @@ use super::Machine;
 use crate::chain::MultibodyChain;
 use crate::elements::{Element, IntoElement};
 use crate::error::{check_finite_slice, Result};
+use crate::spatial::{Scalar, Transform};
 use crate::system::MechanicalSystem;
-use crate::workspace::Workspace;
 
 /// A machine standing level on its tyres or outriggers: a [`MechanicalSystem`] whose first
 /// elements are [`SupportSpring`](crate::elements::SupportSpring)s levelled at a configuration
 /// $q_0$ (see the [module documentation](super) for the math), followed by the machine's other
 /// elements (cylinders locked at $q_0$, springs, loads). Every analysis comes through the
 /// [`Machine`] trait.
+///
+/// The machine's numbers are of the chain's scalar `T` (`f64` by default): levelled in
+/// [`Dual`](crate::spatial::Dual) numbers, the loads and free heights carry their derivatives
+/// (the [`sensitivity`](crate::sensitivity) module builds machines so); the analyses of
+/// [`Machine`] take `f64` machines.
 ///
 /// ```
 /// use excavator_dynamics::prelude::*;
@@ -36,14 +41,14 @@ use crate::workspace::Workspace;
 /// # Ok::<(), excavator_dynamics::Error>(())
 /// ```
 #[derive(Debug, Clone)]
-pub struct SupportedMachine<C: MultibodyChain> {
-    system: MechanicalSystem<C>,
+pub struct SupportedMachine<C: MultibodyChain<T>, T: Scalar = f64> {
+    system: MechanicalSystem<C, T>,
     level_q: Vec<f64>,
-    loads: Vec<f64>,
-    levelling: Levelling,
+    loads: Vec<T>,
+    levelling: Levelling<T>,
 }
 
-impl<C: MultibodyChain> SupportedMachine<C> {
+impl<T: Scalar, C: MultibodyChain<T>> SupportedMachine<C, T> {
     /// The machine `chain` on `supports`, levelled at `level_q`: the supports become the
     /// system's first elements, with the free heights that carry the machine's weight level at
     /// `level_q`. Add the other elements with [`with_element`](Self::with_element); internal
@@ -58,7 +63,7 @@ impl<C: MultibodyChain> SupportedMachine<C> {
     pub fn new(
         chain: C,
         level_q: &[f64],
-        supports: impl IntoIterator<Item = Support>,
+        supports: impl IntoIterator<Item = Support<T>>,
     ) -> Result<Self> {
         check_finite_slice("level_q", level_q, chain.dof())?;
         let mut system = MechanicalSystem::new(chain);
@@ -70,7 +75,7 @@ impl<C: MultibodyChain> SupportedMachine<C> {
         let mut machine = SupportedMachine {
             system,
             level_q: level_q.to_vec(),
-            loads: vec![0.0; n],
+            loads: vec![T::zero(); n],
             levelling,
         };
         machine.update_in_place(level_q, |_| Ok(()), |_, _| Ok(()))?;
@@ -81,7 +86,7 @@ impl<C: MultibodyChain> SupportedMachine<C> {
     ///
     /// # Errors
     /// As [`MechanicalSystem::add_element`].
-    pub fn with_element(mut self, element: impl IntoElement) -> Result<Self> {
+    pub fn with_element(mut self, element: impl IntoElement<T>) -> Result<Self> {
         self.add_element(element)?;
         Ok(self)
     }
@@ -92,13 +97,13 @@ impl<C: MultibodyChain> SupportedMachine<C> {
     ///
     /// # Errors
     /// As [`MechanicalSystem::add_element`].
-    pub fn add_element(&mut self, element: impl IntoElement) -> Result<()> {
+    pub fn add_element(&mut self, element: impl IntoElement<T>) -> Result<()> {
         self.system.add_element(element)
     }
 
     /// The load of each support at the levelled configuration, N, in the order of the
     /// supports: they sum to the machine's weight along z.
-    pub fn support_loads(&self) -> &[f64] {
+    pub fn support_loads(&self) -> &[T] {
         &self.loads
     }
 
@@ -107,10 +112,26 @@ impl<C: MultibodyChain> SupportedMachine<C> {
         self.loads.len()
     }
 
-    /// The kinematics of the levelled configuration (frame placements at `level_q`), e.g. to
-    /// measure the pin distances at which cylinders lock.
-    pub fn levelled_kinematics(&self) -> &Workspace {
-        self.levelling.kinematics()
+    /// The frame placements at the levelled configuration `level_q` (those of
+    /// [`frame_transforms`](crate::kinematics::frame_transforms)), e.g. to measure the pin
+    /// distances at which cylinders lock.
+    pub fn levelled_placements(&self) -> &[Transform<T>] {
+        self.levelling.placements()
+    }
+
+    /// The configuration at which the machine is levelled.
+    pub fn levelled_q(&self) -> &[f64] {
+        &self.level_q
+    }
+
+    /// The machine's chain.
+    pub fn chain(&self) -> &C {
+        self.system.chain()
+    }
+
+    /// The machine's system (supports first, then the other elements).
+    pub fn into_system(self) -> MechanicalSystem<C, T> {
+        self.system
     }
 
     /// Changes the machine in place and levels it again at `level_q`: `chain` changes the
@@ -126,7 +147,7 @@ impl<C: MultibodyChain> SupportedMachine<C> {
         &mut self,
         level_q: &[f64],
         chain: impl FnOnce(&mut C) -> Result<()>,
-        others: impl FnOnce(&Workspace, &mut [Element]) -> Result<()>,
+        others: impl FnOnce(&[Transform<T>], &mut [Element<T>]) -> Result<()>,
     ) -> Result<()> {
         check_finite_slice("level_q", level_q, self.system.dof())?;
         self.level_q.copy_from_slice(level_q);
@@ -140,7 +161,7 @@ impl<C: MultibodyChain> SupportedMachine<C> {
             chain(c)?;
             let (supports, rest) = elements.split_at_mut(loads.len());
             levelling.level(c, level_q, supports, loads)?;
-            others(levelling.kinematics(), rest)
+            others(levelling.placements(), rest)
         })
     }
 }

@@ -22,32 +22,30 @@
 //! [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming the repeated eigenvalue.
 //!
 //! # The matrix derivatives $\partial M/\partial p$, $\partial K/\partial p$: exact
-//! [`ParametricModel::matrix_derivatives`] supplies them; [`ExcavatorModel`] computes them
-//! exactly by forward-mode automatic differentiation with [`Dual`] numbers through
-//! [`ExcavatorGeometry`], every number of the model as a generic scalar:
+//! [`ParametricModel::matrix_derivatives`] supplies them. A model defined once, as a
+//! [`SystemFamily`] (the builder of its [`MechanicalSystem`](crate::system::MechanicalSystem)
+//! from the parameter vector, generic over the scalar), gets them exactly by forward-mode
+//! automatic differentiation: the *same* builder runs on [`Dual`] numbers in which the parameter
+//! $p_k$ is seeded, $p_k + \varepsilon_p$ (a tied `"a&b"` selection of [`ExcavatorModel`]
+//! seeds every member), and every number it derives follows by the code that derives it in
+//! `f64`: the chain's placements and bodies, the levelling loads $F_i$ of the supports (the
+//! damped Newton solve of the dual problem, whose final full Newton step makes the tangent the
+//! implicit-function derivative of the optimum), the free heights
+//! $w_{i0} = w_i(q_0) - F_i/k_i$, the cylinders' locked lengths $l_\ell = l(q_0)$ and
+//! oil-spring stiffnesses $k = nE(A_p^2/V_p + A_r^2/V_r)$. Then (`family.rs`):
 //!
-//! 1. **Geometry.** The frame offsets, bodies (bucket and payload as two bodies on the bucket
-//!    frame), gravity, support points and stiffnesses, cylinder pins are read from the
-//!    parameter set with the selected parameter seeded, $p + \varepsilon_p$ (a tied
-//!    `"a&b"` selection seeds every member). The derived numbers follow by the *same generic
-//!    code* as the `f64` build of [`Excavator`](crate::excavator::Excavator): the levelling
-//!    loads $F_i$ (the damped Newton solve of the dual problem, run in `Dual`: its final full
-//!    Newton step makes the tangent the implicit-function derivative of the optimum), the free
-//!    heights $w_{i0} = w_i(q_0) - F_i/k_i$, the locked lengths $l_\ell = l(q_0)$ and the
-//!    oil-spring stiffnesses $k = nE(A_p^2/V_p + A_r^2/V_r)$ at $l_\ell$.
-//! 2. **Energies** (paper, eq. 2). The kinetic energy
-//!    $T = \tfrac12\sum_b (m_b\lvert\dot c_b\rvert^2 + \omega_b^\mathsf{T} I_b\,\omega_b)$ gives
-//!    $A_{ij} = \sum_b m_b\,v_{bi}\cdot v_{bj} + \omega_{bi}^\mathsf{T} I_b\,\omega_{bj}$ with the
-//!    velocity $v_{bk}$ and the body-axes angular velocity
-//!    $\omega_{bk} = \operatorname{vee}(R_b^\mathsf{T}\dot R_b)$ of the frame placements
-//!    differentiated along $\dot q = e_k$ (one dual level); the potential
-//!    $V = \sum_i \tfrac12 k_i (w_i - w_{i0})^2 + \sum_c \tfrac12 k_c (l_c - l_{\ell,c})^2
-//!    \;(- \sum_b m_b g\, z_b)$ gives $B_{ij} = \partial^2 V/\partial q_i\partial q_j$ as the
-//!    $\varepsilon_1\varepsilon_2$ coefficient of $V(q + \varepsilon_1 e_i + \varepsilon_2 e_j)$
-//!    (two nested levels). With the parameter's level beneath, the $\varepsilon_p$ parts are
-//!    $\partial A/\partial p$ and $\partial B/\partial p$, exact to rounding. These energies are
-//!    an algorithm independent of the crate's composite-rigid-body $A$ and element Hessians;
-//!    `tests/modal/sensitivity_exact.rs` checks that they agree to 1e-12.
+//! 1. **Inertia** (paper, eq. 4–5). $A(q)$ by the composite-rigid-body pass over the dual
+//!    chain's segments ([`MechanicalSystem::mass_matrix_at`](crate::system::MechanicalSystem::mass_matrix_at));
+//!    its $\varepsilon_p$ part is $\partial A/\partial p$.
+//! 2. **Rigidity** (paper, eq. 6). The potential
+//!    $V = \sum_e V_e + V_g$ (each element's one energy definition
+//!    [`Element::potential_at`](crate::elements::Element::potential_at), the gravity potential
+//!    $-\sum_b m_b\, g\cdot c_b$ for the full stiffness) gives
+//!    $B_{ij} = \partial^2 V/\partial q_i\partial q_j$ as the $\varepsilon_1\varepsilon_2$
+//!    coefficient of $V(q + \varepsilon_1 e_i + \varepsilon_2 e_j)$ (two nested levels above
+//!    the parameter's); its $\varepsilon_p$ part is $\partial B/\partial p$. This is an
+//!    algorithm independent of the `f64` system's analytic element Hessians, and the tests
+//!    check that the two agree to 1e-10 at every parameter set.
 //! 3. **Equilibrium.** For [`Configuration::Equilibrium`] (and `EquilibriumOffset`) the
 //!    matrices are taken at $q^*(p)$, $\nabla V(q^*(p), p) = 0$, so by the implicit function
 //!    theorem
@@ -57,10 +55,10 @@
 //!    \frac{\mathrm{d}X}{\mathrm{d}p} = \frac{\partial X}{\partial p} +
 //!    \sum_k \frac{\partial X}{\partial q_k}\frac{\mathrm{d}q_k^*}{\mathrm{d}p} ,$$
 //!
-//!    with $\partial\nabla V/\partial p$ from a `Dual<Dual<f64>>` gradient and $B_\text{full}$
-//!    the crate's rigidity matrix at $q^*$ (Cholesky); the total derivative is one directional
-//!    derivative along $(\mathrm{d}q^*/\mathrm{d}p, e_p)$: the coordinates carry the tangent
-//!    $\mathrm{d}q^*/\mathrm{d}p$.
+//!    with $\partial\nabla V/\partial p$ from the potential in `Dual<Dual<f64>>` and
+//!    $B_\text{full}$ the `f64` system's rigidity matrix at $q^*$ (Cholesky); the total
+//!    derivative is one directional derivative along $(\mathrm{d}q^*/\mathrm{d}p, e_p)$: the
+//!    coordinates carry the tangent $\mathrm{d}q^*/\mathrm{d}p$ in the parameter's level.
 //!
 //! The fourth-order central difference of the assembled matrices stays available as
 //! [`matrix_derivatives`] (the default of [`ParametricModel::matrix_derivatives`] for other
@@ -74,15 +72,16 @@
 //! ~1e-10 relative for most parameters and ~5e-8 for lengths that move a cylinder's locked
 //! length (the oil stiffness varies on the scale $V_0/A_p \approx 0.1$ m, so the truncation
 //! is $(h/0.1\,\text{m})^4/30$; it falls as $h^4$ with the step, which the tests check).
-//! The exact derivatives of the BTH-600 are also several times faster (one geometry, no
-//! re-solve of $q^*$ per step; `benches/updating.rs`).
+//! The exact derivatives need no re-solve of $q^*$ per step (`benches/updating.rs` times both).
 //!
 //! # Parametric models
-//! A [`ParametricModel`] maps a parameter vector to $(M, K)$;
-//! [`ExcavatorModel`] is the excavator with a subset of
-//! [`ExcavatorParams`](crate::excavator::ExcavatorParams) selected by name, evaluated at the locked
-//! pose, at the static equilibrium $q^*$ or at $q^* + \delta q$ ([`Configuration`]), with the
-//! elastic or the full rigidity matrix.
+//! A [`ParametricModel`] maps a parameter vector to $(M, K)$. Every [`SystemFamily`] is one,
+//! evaluated at its reference configuration, at the static equilibrium $q^*$ or at
+//! $q^* + \delta q$ ([`Configuration`]), with the elastic or the full rigidity matrix, and
+//! differentiated exactly. [`ExcavatorModel`] is the excavator's family: a subset of
+//! [`ExcavatorParams`](crate::excavator::ExcavatorParams) selected by name, the machine built by
+//! the excavator's one builder ([`Excavator::new`](crate::excavator::Excavator::new) runs it in
+//! `f64`).
 //!
 //! ```
 //! use excavator_dynamics::sensitivity::{eigen_sensitivities, ExcavatorModel};
@@ -97,14 +96,13 @@
 
 mod difference;
 mod eigen;
-mod exact;
-mod geometry;
+mod family;
 mod model;
 mod table;
 
 pub use crate::spatial::Dual;
 pub use difference::{matrix_derivatives, DifferenceOptions, MatrixDerivative};
 pub use eigen::{eigen_sensitivities, EigenSensitivity};
-pub use geometry::ExcavatorGeometry;
+pub use family::SystemFamily;
 pub use model::{Configuration, ExcavatorModel, ParametricModel};
 pub use table::SensitivityTable;

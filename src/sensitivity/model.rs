@@ -1,10 +1,14 @@
-//! [`ParametricModel`] and the excavator as one: parameter vector in, $(M, K)$ out.
+//! [`ParametricModel`], and the excavator as a [`SystemFamily`]: parameter vector in,
+//! $(M, K)$ out.
 
 use super::difference::{DifferenceOptions, MatrixDerivative};
+use super::SystemFamily;
+use crate::chain::SerialChain;
 use crate::error::{check_finite_slice, Error, Result};
 use crate::excavator::{Excavator, ExcavatorParams, Pose};
 use crate::machine::Machine;
-use crate::system::StiffnessChoice;
+use crate::spatial::Scalar;
+use crate::system::{MechanicalSystem, StiffnessChoice};
 use faer::Mat;
 
 /// A model whose mass and stiffness matrices depend on a vector of named parameters.
@@ -29,8 +33,8 @@ pub trait ParametricModel {
     /// $\partial M/\partial p_k$ and $\partial K/\partial p_k$ at `p` for every parameter, used by
     /// [`eigen_sensitivities`](super::eigen_sensitivities) and the model updating. The default
     /// is the fourth-order central difference [`matrix_derivatives`](super::matrix_derivatives)
-    /// with `options`; a model that can differentiate itself exactly overrides it
-    /// ([`ExcavatorModel`] does, with dual numbers, and ignores `options`).
+    /// with `options`; a model that can differentiate itself exactly overrides it (every
+    /// [`SystemFamily`] does, with dual numbers, and ignores `options`).
     ///
     /// # Errors
     /// A bad `p`; the model's errors at `p` (or at a difference step).
@@ -43,17 +47,18 @@ pub trait ParametricModel {
     }
 }
 
-/// Where the excavator's matrices are evaluated.
+/// Where a [`SystemFamily`]'s matrices are evaluated.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum Configuration {
-    /// At the locked pose $q_0 = (0, 0, 0, \alpha_0, \beta_0, \gamma_0)$.
+    /// At the reference configuration $q_0$ ([`SystemFamily::reference_q`]; the excavator's
+    /// locked pose $(0, 0, 0, \alpha_0, \beta_0, \gamma_0)$).
     Locked,
     /// At the static equilibrium $q^*(p)$ (recomputed for every parameter vector).
     #[default]
     Equilibrium,
-    /// At $q^*(p) + \delta q$, e.g. the paper's Table 1 state
+    /// At $q^*(p) + \delta q$ (one entry per coordinate), e.g. the paper's Table 1 state
     /// ([`reference::table1_q`](crate::reference::table1_q)).
-    EquilibriumOffset([f64; 6]),
+    EquilibriumOffset(Vec<f64>),
 }
 
 /// The excavator as a [`ParametricModel`]: a base [`ExcavatorParams`] and [`Pose`], a subset of
@@ -68,6 +73,7 @@ pub enum Configuration {
 pub struct ExcavatorModel {
     base: ExcavatorParams,
     pose: Pose,
+    locked_q: [f64; 6],
     names: Vec<String>,
     configuration: Configuration,
     stiffness: StiffnessChoice,
@@ -108,6 +114,7 @@ impl ExcavatorModel {
         }
         Ok(ExcavatorModel {
             base,
+            locked_q: pose.locked_q(),
             pose,
             names: out,
             configuration: Configuration::Equilibrium,
@@ -203,41 +210,41 @@ impl ExcavatorModel {
     }
 }
 
-impl ParametricModel for ExcavatorModel {
-    fn parameter_names(&self) -> &[String] {
+/// The excavator's one builder ([`Excavator::new`] runs it in `f64`) on the base set with the
+/// selected parameters set to `p`, in any scalar.
+impl SystemFamily for ExcavatorModel {
+    type Chain<T: Scalar> = SerialChain<T>;
+
+    fn parameters(&self) -> &[String] {
         &self.names
     }
 
-    fn dim(&self) -> usize {
-        6
+    fn system<T: Scalar>(&self, p: &[T]) -> Result<MechanicalSystem<SerialChain<T>, T>> {
+        let values: Vec<f64> = p.iter().map(|x| x.value()).collect();
+        let mut params = self.params_at(&values)?.map(T::from_f64);
+        for (n, &v) in self.names.iter().zip(p) {
+            for member in n.split('&') {
+                params.set(member, v)?;
+            }
+        }
+        crate::excavator::machine_of(&params, &self.pose).map(|m| m.into_system())
     }
 
-    fn matrices(&self, p: &[f64]) -> Result<(Mat<f64>, Mat<f64>)> {
-        use crate::dynamics::ChainDynamics;
-        let ex = self.excavator_at(p)?;
-        let q = self.configuration_of(&ex)?;
-        let m = ex.mass_matrix(&q)?;
-        let k = match self.stiffness {
-            StiffnessChoice::Elastic => ex.elastic_rigidity_matrix(&q)?,
-            StiffnessChoice::Full => ex.rigidity_matrix(&q)?,
-        };
-        Ok((m, k))
+    fn reference_q(&self) -> &[f64] {
+        &self.locked_q
     }
 
-    /// Exact, by dual numbers through [`ExcavatorGeometry`](super::ExcavatorGeometry) (see the
-    /// [module documentation](super)); `options` are not used. The field `step` of every
-    /// result is `0`.
-    fn matrix_derivatives(
-        &self,
-        p: &[f64],
-        _options: &DifferenceOptions,
-    ) -> Result<Vec<MatrixDerivative>> {
-        super::exact::exact_matrix_derivatives(self, p)
+    fn configuration(&self) -> &Configuration {
+        &self.configuration
+    }
+
+    fn stiffness(&self) -> StiffnessChoice {
+        self.stiffness
     }
 
     /// The magnitude of the base value, or for a value near zero a length of 1 m, an inertia
     /// product of 100 kg·m², a damping of 1e4 N·s/m, a dead volume of 1e-3 m³.
-    fn typical_magnitude(&self, k: usize) -> f64 {
+    fn parameter_scale(&self, k: usize) -> f64 {
         let name = self.names[k].split('&').next().unwrap_or("");
         let v = self.base.get(name).unwrap_or(0.0).abs();
         let floor = if name.ends_with(".ixy") || name.ends_with(".ixz") || name.ends_with(".iyz") {

@@ -78,6 +78,7 @@ mod newton;
 mod ode;
 mod point_motion;
 mod potential;
+mod scalar;
 mod workspace;
 
 pub use equilibrium::{Equilibrium, EquilibriumOptions};
@@ -90,17 +91,25 @@ use crate::chain::MultibodyChain;
 use crate::elements::{Element, ForcePlan, IntoElement};
 use crate::error::{check_finite_slice, Error, Result};
 use crate::kinematics::{check_workspace, forward_kinematics};
+use crate::spatial::Scalar;
 
 /// A chain plus its force elements; gravity is the chain's (see the [module docs](self)).
+///
+/// The numbers are of the chain's scalar `T` (`f64` by default). Every analysis takes an `f64`
+/// system; a system over [`Dual`](crate::spatial::Dual) numbers, built by the same code from
+/// parameters that carry tangents, offers its potential and inertia matrix in those numbers
+/// ([`potential_at`](Self::potential_at), [`mass_matrix_at`](Self::mass_matrix_at)), whose
+/// tangents are the exact derivatives [`sensitivity`](crate::sensitivity) takes.
 #[derive(Debug, Clone)]
-pub struct MechanicalSystem<C: MultibodyChain> {
+pub struct MechanicalSystem<C: MultibodyChain<T>, T: Scalar = f64> {
     chain: C,
-    elements: Vec<Element>,
-    /// The elements compiled for the right-hand side (`elements/plan.rs`).
+    elements: Vec<Element<T>>,
+    /// The elements compiled for the `f64` right-hand side (`elements/plan.rs`), from the
+    /// elements' values.
     plan: ForcePlan,
 }
 
-impl<C: MultibodyChain> MechanicalSystem<C> {
+impl<T: Scalar, C: MultibodyChain<T>> MechanicalSystem<C, T> {
     /// The bare chain, with no elements.
     pub fn new(chain: C) -> Self {
         MechanicalSystem {
@@ -114,7 +123,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     ///
     /// # Errors
     /// As [`add_element`](Self::add_element).
-    pub fn with_element(mut self, element: impl IntoElement) -> Result<Self> {
+    pub fn with_element(mut self, element: impl IntoElement<T>) -> Result<Self> {
         self.add_element(element)?;
         Ok(self)
     }
@@ -127,7 +136,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// [`Error::InvalidParameter`] naming the element's field; [`Error::DuplicateName`] if an
     /// element of the system already has its name; the errors of locking a cylinder at its
     /// pose. The system is unchanged on error.
-    pub fn add_element(&mut self, element: impl IntoElement) -> Result<()> {
+    pub fn add_element(&mut self, element: impl IntoElement<T>) -> Result<()> {
         let element = element.into_element(&self.chain)?;
         if self.elements.iter().any(|e| e.name() == element.name()) {
             return Err(Error::DuplicateName {
@@ -149,7 +158,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     /// the same, from whatever `f` left.
     pub(crate) fn update_in_place(
         &mut self,
-        f: impl FnOnce(&mut C, &mut [Element]) -> Result<()>,
+        f: impl FnOnce(&mut C, &mut [Element<T>]) -> Result<()>,
     ) -> Result<()> {
         let out = f(&mut self.chain, &mut self.elements);
         self.plan.refresh_laws(&self.elements);
@@ -162,7 +171,7 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
     }
 
     /// The elements, in insertion order.
-    pub fn elements(&self) -> &[Element] {
+    pub fn elements(&self) -> &[Element<T>] {
         &self.elements
     }
 
@@ -171,17 +180,19 @@ impl<C: MultibodyChain> MechanicalSystem<C> {
         self.chain.dof()
     }
 
-    /// A workspace sized for this system.
-    pub fn workspace(&self) -> SystemWorkspace {
-        SystemWorkspace::new(&self.chain)
-    }
-
     /// Name of coordinate `k`: the name of the frame carrying it.
     pub fn coordinate_name(&self, k: usize) -> &str {
         match self.chain.frame_of_coordinate(k) {
             Some(f) => self.chain.frame_name(f),
             None => "?",
         }
+    }
+}
+
+impl<C: MultibodyChain> MechanicalSystem<C> {
+    /// A workspace sized for this system.
+    pub fn workspace(&self) -> SystemWorkspace {
+        SystemWorkspace::new(&self.chain)
     }
 
     /// Checks `ws`, `q` and runs forward kinematics at `q`.

@@ -12,4 +12,5 @@ mod modal_undamped;
 mod sensitivity;
 mod sensitivity_baseline;
 mod sensitivity_exact;
+mod sensitivity_family;
 mod vibration;

@@ -1,7 +1,7 @@
 //! The BTH-600's exact sensitivities pinned to the values of the crate before issue 17 (commit
-//! a04914c, the dual-number `ExcavatorGeometry`), so that any new route to $\partial M/\partial p$,
-//! $\partial K/\partial p$ (issue 17, item 1: one model, derivatives from the system itself)
-//! must reproduce them to 1e-10.
+//! a04914c, the dual-number `ExcavatorGeometry`, a second model of the machine since removed), so
+//! that the route of issue 17 (item 1: one model, the derivatives from the excavator's one
+//! builder in dual numbers) reproduces them to 1e-10.
 //!
 //! `tests/data/sensitivity/bth600_sensitivities.txt` holds, one line each,
 //! - `dlambda CASE NAME` and six numbers: $\partial\lambda_i/\partial p$ of modes 1–6 for every
@@ -50,7 +50,7 @@ fn case(label: &str) -> (Configuration, StiffnessChoice) {
         "equilibrium-elastic" => (Configuration::Equilibrium, StiffnessChoice::Elastic),
         "equilibrium-full" => (Configuration::Equilibrium, StiffnessChoice::Full),
         "table1-elastic" => (
-            Configuration::EquilibriumOffset(table1_q()),
+            Configuration::EquilibriumOffset(table1_q().to_vec()),
             StiffnessChoice::Elastic,
         ),
         _ => panic!("unknown case {label}"),

@@ -1,5 +1,6 @@
-//! Exact matrix derivatives (issue 8): the dual-number energies of
-//! [`ExcavatorGeometry`] against the crate's own matrices, the exact $\partial M/\partial p$,
+//! Exact matrix derivatives (issue 8, and issue 17's one model): the excavator's one builder in
+//! dual numbers against the `f64` machine's own matrices (the potential's nested-dual Hessian
+//! against the analytic element Hessians), the exact $\partial M/\partial p$,
 //! $\partial K/\partial p$ against high-order central differences of the assembled matrices, and
 //! the eigenvalue sensitivities built on them against central differences of the eigenvalues.
 
@@ -9,8 +10,8 @@ use excavator_dynamics::machine::Machine;
 use excavator_dynamics::modal::ModalAnalysis;
 use excavator_dynamics::reference::table1_q;
 use excavator_dynamics::sensitivity::{
-    eigen_sensitivities, matrix_derivatives, Configuration, ExcavatorGeometry, ExcavatorModel,
-    ParametricModel,
+    eigen_sensitivities, matrix_derivatives, Configuration, Dual, ExcavatorModel, ParametricModel,
+    SystemFamily,
 };
 use excavator_dynamics::system::StiffnessChoice;
 use faer::Mat;
@@ -37,54 +38,82 @@ fn rel_diff(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
     d / max_abs(b)
 }
 
-/// The generic energies at `q` against the crate's CRBA mass matrix, element-Hessian rigidity
-/// matrices and potential: two independent algorithms (kinetic-energy velocities by forward
-/// differentiation and second derivatives of the potential by nested duals, against the
-/// composite-rigid-body algorithm and analytic point Hessians).
-fn check_against_crate(ex: &Excavator, q: &[f64]) {
-    let g = ExcavatorGeometry::of(ex).unwrap();
+/// The excavator of `params` at `pose` built by the one builder in `Dual<Dual<f64>>` (no
+/// parameter tangent: `boom.mass` is selected only to make a family), its $A(q)$, its rigidity
+/// matrices as the $\varepsilon_1\varepsilon_2$ coefficients of the potential at
+/// $q + \varepsilon_1 e_i + \varepsilon_2 e_j$ (nested duals) and its potential, against the
+/// `f64` machine's composite-rigid-body $A$, analytic element and gravity Hessians and
+/// potential: for $B$ two independent algorithms.
+fn check_against_crate(params: &ExcavatorParams, pose: Pose, q: &[f64]) {
+    let ex = Excavator::new(params.clone(), pose).unwrap();
+    let family = ExcavatorModel::new(params.clone(), pose, &["boom.mass"]).unwrap();
+    let m = Dual::constant(Dual::constant(params.boom.mass));
+    let system = family.system(&[m]).unwrap();
     // 1e-12 relative to the largest entry: both sides are O(10) roundings of sums of products
     // of entries of that size (the elastic B has entries 1e4..1e9 N/m, so the small ones are
     // compared in absolute terms against 1e-12 of the largest, i.e. ~1e-3 N/m).
     let tol = 1e-12;
-    let a = g.mass_matrix(q).unwrap();
+    let qd: Vec<_> = q
+        .iter()
+        .map(|&x| Dual::constant(Dual::constant(x)))
+        .collect();
+    let a = system.mass_matrix_at(&qd).unwrap();
+    let a = Mat::from_fn(6, 6, |r, c| a[r + 6 * c].re.re);
     let e = rel_diff(&a, &ex.mass_matrix(q).unwrap());
     assert!(e < tol, "A at {q:?}: {e:e}");
-    let b = g.rigidity_matrix(q, StiffnessChoice::Elastic).unwrap();
-    let e = rel_diff(&b, &ex.elastic_rigidity_matrix(q).unwrap());
-    assert!(e < tol, "B_el at {q:?}: {e:e}");
-    let b = g.rigidity_matrix(q, StiffnessChoice::Full).unwrap();
-    let e = rel_diff(&b, &ex.rigidity_matrix(q).unwrap());
-    assert!(e < tol, "B at {q:?}: {e:e}");
+    for (choice, b_ref) in [
+        (
+            StiffnessChoice::Elastic,
+            ex.elastic_rigidity_matrix(q).unwrap(),
+        ),
+        (StiffnessChoice::Full, ex.rigidity_matrix(q).unwrap()),
+    ] {
+        let b = Mat::from_fn(6, 6, |i, j| {
+            let qq: Vec<_> = (0..6)
+                .map(|k| {
+                    let one = |c: bool| if c { 1.0 } else { 0.0 };
+                    Dual::new(Dual::new(q[k], one(k == j)), Dual::new(one(k == i), 0.0))
+                })
+                .collect();
+            system.potential_at(&qq, choice).unwrap().eps.eps
+        });
+        let e = rel_diff(&b, &b_ref);
+        assert!(e < tol, "B ({choice:?}) at {q:?}: {e:e}");
+    }
     // The potential: the same energy (elastic ~1e3 J, gravity ~1e5 J), to 1e-12 of the
     // gravity magnitude m g |z|.
-    let v = g.potential(q, StiffnessChoice::Full).unwrap();
+    let v = system
+        .potential_at(&qd, StiffnessChoice::Full)
+        .unwrap()
+        .re
+        .re;
     let v_ref = ex.potential(q).unwrap();
-    let scale = ex.params().total_mass() * ex.params().gravity * 3.0;
+    let scale = params.total_mass() * params.gravity * 3.0;
     assert!((v - v_ref).abs() < 1e-12 * scale, "V {v} vs {v_ref}");
 }
 
 #[test]
 fn generic_energies_reproduce_the_crates_matrices() {
+    let params = ExcavatorParams::bth600();
     let ex = Excavator::bth600();
     let q_star = ex.static_equilibrium().unwrap();
-    check_against_crate(&ex, &ex.locked_q());
-    check_against_crate(&ex, &q_star);
+    check_against_crate(&params, Pose::paper(), &ex.locked_q());
+    check_against_crate(&params, Pose::paper(), &q_star);
     let dq = table1_q();
     let q1: Vec<f64> = q_star.iter().zip(dq).map(|(a, d)| a + d).collect();
-    check_against_crate(&ex, &q1);
-    // The gradient vanishes at the crate's equilibrium (its Newton residual is ~1e-9 N of
-    // forces ~1e5 N; 1e-6 leaves room for the conditioning of B).
-    let g = ExcavatorGeometry::of(&ex).unwrap();
-    let grad = g.gradient(&q_star, StiffnessChoice::Full).unwrap();
-    assert!(grad.iter().all(|x| x.abs() < 1e-6), "{grad:?}");
+    check_against_crate(&params, Pose::paper(), &q1);
     // Another machine: different pose and a payload-free bucket.
     let mut p = ExcavatorParams::bth600();
     p.payload.mass = 0.0;
     p.payload.inertia = [0.0; 6];
-    let ex2 = Excavator::new(p, Pose::from_degrees(30.0, -20.0, -70.0, 140.0)).unwrap();
-    check_against_crate(&ex2, &ex2.locked_q());
-    check_against_crate(&ex2, &ex2.static_equilibrium().unwrap());
+    let pose = Pose::from_degrees(30.0, -20.0, -70.0, 140.0);
+    let ex2 = Excavator::new(p.clone(), pose).unwrap();
+    check_against_crate(&p, pose, &ex2.locked_q());
+    check_against_crate(&p, pose, &ex2.static_equilibrium().unwrap());
+    // The bucket driven through its four-bar linkage.
+    let p = ExcavatorParams::bth600_linkage();
+    let ex3 = Excavator::new(p.clone(), Pose::paper()).unwrap();
+    check_against_crate(&p, Pose::paper(), &ex3.static_equilibrium().unwrap());
 }
 
 proptest! {
@@ -97,7 +126,7 @@ proptest! {
         let q0 = ex.locked_q();
         let scale = [0.02, 0.05, 0.05, 0.05, 0.05, 0.05];
         let q: Vec<f64> = (0..6).map(|i| q0[i] + scale[i] * d[i]).collect();
-        check_against_crate(&ex, &q);
+        check_against_crate(&ExcavatorParams::bth600(), Pose::paper(), &q);
     }
 }
 
@@ -177,7 +206,7 @@ fn exact_matrix_derivatives_match_differences_at_equilibrium() {
     compare_with_differences(&model, "equilibrium, full");
     let model = ExcavatorModel::bth600(&NAMES[..8])
         .unwrap()
-        .with_configuration(Configuration::EquilibriumOffset(table1_q()));
+        .with_configuration(Configuration::EquilibriumOffset(table1_q().to_vec()));
     compare_with_differences(&model, "table 1 state, elastic");
 }
 
@@ -324,4 +353,30 @@ fn every_parameter_of_the_set_matches_the_differences() {
             assert!(max_abs(&d.dm) == 0.0 && max_abs(&d.dk) == 0.0, "{name}");
         }
     }
+}
+
+/// The bucket driven through its four-bar linkage (the real machine's drive, which the second
+/// model this crate had before issue 17 could not differentiate): the linkage's own numbers, the
+/// bucket cylinder that works through it and a length that moves it, exact against the
+/// differences with the tolerance of `compare_with_differences`.
+#[test]
+fn linkage_drive_exact_derivatives_match_differences() {
+    let names = [
+        "bucket_linkage.rocker_length",
+        "bucket_linkage.link_length",
+        "bucket_linkage.rocker_pivot.x",
+        "bucket_linkage.bucket_pin.z",
+        "bucket_cylinder.bore",
+        "bucket_cylinder.base_pin.x",
+        "arm_length",
+        "bucket.mass",
+    ];
+    let model = ExcavatorModel::new(ExcavatorParams::bth600_linkage(), Pose::paper(), &names)
+        .unwrap()
+        .with_configuration(Configuration::Locked);
+    compare_with_differences(&model, "linkage, locked, elastic");
+    let model = model
+        .with_configuration(Configuration::Equilibrium)
+        .with_stiffness(StiffnessChoice::Full);
+    compare_with_differences(&model, "linkage, q*, full");
 }
