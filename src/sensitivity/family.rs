@@ -118,11 +118,6 @@ fn seeded<T: Scalar>(p: &[f64], k: usize, seed: impl Fn(f64, bool) -> T) -> Vec<
         .collect()
 }
 
-/// One [`Dual`] level below `T`'s: the number `x` with tangent `dx` at the innermost level.
-fn with_tangent(x: f64, dx: f64) -> Dual<f64> {
-    Dual::new(x, dx)
-}
-
 impl<F: SystemFamily> ParametricModel for F {
     fn parameter_names(&self) -> &[String] {
         SystemFamily::parameters(self)
@@ -160,15 +155,15 @@ impl<F: SystemFamily> ParametricModel for F {
 }
 
 /// $\partial M/\partial p_k$ and $\partial K/\partial p_k$ of `family` at `p`, exact: for each
-/// parameter the system is built with $p_k$ seeded in a [`Dual`] level beneath those that
-/// differentiate in $q$:
+/// parameter the system is built once in `Dual<Dual<Dual<f64>>>`, $p_k$ seeded in the innermost
+/// level, beneath the two that differentiate in $q$:
 ///
 /// - $\mathrm{d}q^*/\mathrm{d}p = -B_\text{full}^{-1}\,\partial(\nabla V)/\partial p$ (for a
 ///   configuration that follows the equilibrium), $\partial(\nabla V)/\partial p$ from the
-///   potential in `Dual<Dual<f64>>` (one evaluation per coordinate);
-/// - $\mathrm{d}A/\mathrm{d}p$ from [`MechanicalSystem::mass_matrix_at`] in `Dual<f64>`, the
-///   coordinates carrying the tangent $\mathrm{d}q/\mathrm{d}p$;
-/// - $\mathrm{d}B/\mathrm{d}p$ from the potential in `Dual<Dual<Dual<f64>>>`: $B_{ij}$ is its
+///   potential with one $q$ level seeded (one evaluation per coordinate);
+/// - $\mathrm{d}A/\mathrm{d}p$ from [`MechanicalSystem::mass_matrix_at`], the coordinates
+///   carrying the tangent $\mathrm{d}q/\mathrm{d}p$ in the innermost level;
+/// - $\mathrm{d}B/\mathrm{d}p$ from the potential: $B_{ij}$ is its
 ///   $\varepsilon_i\varepsilon_j$ coefficient, and the innermost tangent of that coefficient
 ///   (where $p_k$ and $\mathrm{d}q/\mathrm{d}p$ are seeded) the total derivative.
 pub(crate) fn exact_matrix_derivatives<F: SystemFamily + ?Sized>(
@@ -194,54 +189,46 @@ pub(crate) fn exact_matrix_derivatives<F: SystemFamily + ?Sized>(
         None => None,
     };
     let mut out = Vec::with_capacity(names.len());
+    // A number of the system in three levels: ε₁, ε₂ (directions in q) above the innermost
+    // level, which carries the parameter's tangent.
+    type D3 = Dual<Dual<Dual<f64>>>;
+    let one = |c: bool| f64::from(u8::from(c));
+    let d3 = |x: f64, dx: f64, e2: f64, e1: f64| -> D3 {
+        Dual::new(
+            Dual::new(Dual::new(x, dx), Dual::constant(e2)),
+            Dual::constant(Dual::constant(e1)),
+        )
+    };
     for k in 0..names.len() {
+        // The one build of the system for parameter k, p_k seeded in the innermost level.
+        let system = family.system(&seeded(p, k, |x, on| d3(x, one(on), 0.0, 0.0)))?;
         // dq/dp: zero for a locked configuration.
         let mut dq = vec![0.0; n];
         if let (Some(q_star), Some(factor)) = (&q_star, &factor) {
-            let s2 = family.system(&seeded(p, k, |x, on| {
-                Dual::constant(with_tangent(x, f64::from(u8::from(on))))
-            }))?;
             for (m, slot) in dq.iter_mut().enumerate() {
-                let qq: Vec<Dual<Dual<f64>>> = (0..n)
-                    .map(|i| {
-                        Dual::new(
-                            Dual::constant(q_star[i]),
-                            Dual::constant(f64::from(u8::from(i == m))),
-                        )
-                    })
+                let qq: Vec<D3> = (0..n)
+                    .map(|i| d3(q_star[i], 0.0, 0.0, one(i == m)))
                     .collect();
                 // ∂²V/∂q_m∂p_k, always of the full potential: q* balances gravity too.
-                *slot = -s2.potential_at(&qq, StiffnessChoice::Full)?.eps.eps;
+                *slot = -system.potential_at(&qq, StiffnessChoice::Full)?.eps.re.eps;
             }
             llt_solve(factor, n, &mut dq, &mut mem)?;
         }
-        let s1 = family.system(&seeded(p, k, |x, on| {
-            with_tangent(x, f64::from(u8::from(on)))
-        }))?;
-        let q1: Vec<Dual<f64>> = q.iter().zip(&dq).map(|(&x, &d)| Dual::new(x, d)).collect();
-        let a = s1.mass_matrix_at(&q1)?;
-        let s3 = family.system(&seeded(p, k, |x, on| {
-            Dual::constant(Dual::constant(with_tangent(x, f64::from(u8::from(on)))))
-        }))?;
+        let qa: Vec<D3> = (0..n).map(|l| d3(q[l], dq[l], 0.0, 0.0)).collect();
+        let a = system.mass_matrix_at(&qa)?;
         let mut dk = Mat::zeros(n, n);
         for i in 0..n {
             for j in i..n {
-                let one = |c: bool| f64::from(u8::from(c));
-                let q3: Vec<Dual<Dual<Dual<f64>>>> = (0..n)
-                    .map(|l| {
-                        Dual::new(
-                            Dual::new(Dual::new(q[l], dq[l]), Dual::constant(one(l == j))),
-                            Dual::constant(Dual::constant(one(l == i))),
-                        )
-                    })
+                let qb: Vec<D3> = (0..n)
+                    .map(|l| d3(q[l], dq[l], one(l == j), one(l == i)))
                     .collect();
-                let h = s3.potential_at(&q3, choice)?.eps.eps.eps;
+                let h = system.potential_at(&qb, choice)?.eps.eps.eps;
                 dk[(i, j)] = h;
                 dk[(j, i)] = h;
             }
         }
         out.push(MatrixDerivative {
-            dm: Mat::from_fn(n, n, |r, c| a[r + c * n].eps),
+            dm: Mat::from_fn(n, n, |r, c| a[r + c * n].re.re.eps),
             dk,
             step: 0.0,
         });
