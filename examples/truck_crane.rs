@@ -10,22 +10,8 @@ use excavator_dynamics::prelude::*;
 fn main() -> Result<()> {
     let y = Vec3::unit_y();
     let chain = SerialChain::builder()
-        .frame(
-            "heave",
-            Transform::identity(),
-            Joint::prismatic(Vec3::unit_z()),
-            RigidBody::massless(),
-        )
-        .frame(
-            "roll",
-            Transform::identity(),
-            Joint::revolute(Vec3::unit_x()),
-            RigidBody::massless(),
-        )
-        .frame(
-            "pitch",
-            Transform::identity(),
-            Joint::revolute(y),
+        .supported_base(
+            ["heave", "roll", "pitch"],
             RigidBody::cuboid(8000.0, Vec3::zeros(), 6.0, 2.4, 1.2),
         )
         // The column on the slewing ring, slewed by 30° (z is down: "up" is −z).

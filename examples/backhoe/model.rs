@@ -134,23 +134,9 @@ fn v(a: [f64; 3]) -> Vec3 {
 pub fn tree(slew: f64) -> Result<KinematicTree> {
     let y = Vec3::unit_y();
     KinematicTree::builder()
-        .frame(
-            "heave",
-            Transform::identity(),
-            Joint::prismatic(Vec3::unit_z()),
-            RigidBody::massless(),
-        )
-        .frame(
-            "roll",
-            Transform::identity(),
-            Joint::revolute(Vec3::unit_x()),
-            RigidBody::massless(),
-        )
         // The chassis: engine forward, so its centre of mass is ahead of mid-wheelbase.
-        .frame(
-            "pitch",
-            Transform::identity(),
-            Joint::revolute(y),
+        .supported_base(
+            ["heave", "roll", "pitch"],
             RigidBody::cuboid(5720.0, Vec3::new(0.2, 0.0, -0.1), 4.0, 2.2, 1.6),
         )
         // Loader: the arm pivot high at the front of the cab, 2.05 m above the ground.

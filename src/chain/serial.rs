@@ -170,6 +170,14 @@ impl<T: Scalar> SerialChainBuilder<T> {
         }
     }
 
+    /// Appends heave, roll and pitch frames carrying `chassis` on the last
+    /// ([`KinematicTreeBuilder::supported_base`]).
+    pub fn supported_base(self, names: [&str; 3], chassis: RigidBody<T>) -> Self {
+        SerialChainBuilder {
+            tree: self.tree.supported_base(names, chassis),
+        }
+    }
+
     /// Sets the gravity acceleration in world axes, m/s².
     pub fn gravity(self, g: Vec3<T>) -> Self {
         SerialChainBuilder {

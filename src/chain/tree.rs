@@ -333,6 +333,43 @@ impl<T: Scalar> KinematicTreeBuilder<T> {
         self.frame_under(parent, name, parent_t_joint, joint, body)
     }
 
+    /// Appends the three coordinates of a machine standing on compliant supports (the paper's
+    /// heave $z_c$, roll φ and pitch θ of the undercarriage): `names[0]` prismatic along z,
+    /// `names[1]` revolute about x, `names[2]` revolute about y, each the child of the one
+    /// before (the first of the frame added last, or of the world), at one origin and
+    /// massless but the last, which carries the chassis `chassis`. The supports then act on
+    /// the last frame ([`SupportedMachine`](crate::machine::SupportedMachine)).
+    ///
+    /// ```
+    /// use excavator_dynamics::prelude::*;
+    /// let chassis = RigidBody::cuboid(8000.0, Vec3::zeros(), 6.0, 2.4, 1.2);
+    /// let tree = KinematicTree::builder().supported_base(["heave", "roll", "pitch"], chassis).build()?;
+    /// assert_eq!((tree.dof(), tree.coordinate_name(2)), (3, "pitch"));
+    /// assert_eq!(tree.body(2).mass, 8000.0);
+    /// # Ok::<(), excavator_dynamics::Error>(())
+    /// ```
+    pub fn supported_base(self, names: [&str; 3], chassis: RigidBody<T>) -> Self {
+        let massless = RigidBody::massless();
+        self.frame(
+            names[0],
+            Transform::identity(),
+            Joint::prismatic(Vec3::unit_z()),
+            massless,
+        )
+        .frame(
+            names[1],
+            Transform::identity(),
+            Joint::revolute(Vec3::unit_x()),
+            massless,
+        )
+        .frame(
+            names[2],
+            Transform::identity(),
+            Joint::revolute(Vec3::unit_y()),
+            chassis,
+        )
+    }
+
     /// Appends a frame as a child of frame `parent` (`None`: the world). Parents come before
     /// children: `build` rejects a parent index that is not smaller than the frame's own.
     pub fn frame_under(

@@ -17,22 +17,8 @@ const G: f64 = 9.80665;
 /// A rigid platform of `mass` with its centre of mass at `com` (frame 2 of heave, roll, pitch).
 fn platform(mass: f64, com: Vec3) -> SerialChain {
     SerialChain::builder()
-        .frame(
-            "heave",
-            Transform::identity(),
-            Joint::prismatic(Vec3::unit_z()),
-            RigidBody::massless(),
-        )
-        .frame(
-            "roll",
-            Transform::identity(),
-            Joint::revolute(Vec3::unit_x()),
-            RigidBody::massless(),
-        )
-        .frame(
-            "pitch",
-            Transform::identity(),
-            Joint::revolute(Vec3::unit_y()),
+        .supported_base(
+            ["heave", "roll", "pitch"],
             RigidBody::cuboid(mass, com, 3.0, 2.0, 0.6),
         )
         .build()

@@ -77,9 +77,17 @@ fn check_pair(m: &Mat<f64>, k: &Mat<f64>, negatives: usize, tol: f64) {
     // Sorted ascending.
     assert!(lam.windows(2).all(|w| w[0] <= w[1]));
     // Sylvester's law of inertia: K v = λ M v is congruent to L⁻¹KL⁻ᵀ, so the number of
-    // negative λ equals the number of negative eigenvalues of K (here they are ≥ 1 in magnitude
-    // and |λ| ≥ 1/‖M‖ > tol·lmax, so the sign is never in doubt).
-    assert_eq!(lam.iter().filter(|&&l| l < 0.0).count(), negatives);
+    // negative λ equals the number of negative eigenvalues of K. In floating point an
+    // eigenvalue within the reduction's error tol·lmax of zero has no certain sign (with
+    // κ(M) = 6e9, κ(K) = 5e8 the smallest |λ| ≥ 1/‖M‖ ≈ 2e-10 lies far below tol·lmax ≈ 1e4;
+    // proptest found such a pair): the eigenvalues clearly below zero are at most `negatives`,
+    // and with those that are zero to the tolerance at least.
+    let sure = lam.iter().filter(|&&l| l < -tol * lmax).count();
+    let unsure = lam.iter().filter(|&&l| l.abs() <= tol * lmax).count();
+    assert!(
+        sure <= negatives && negatives <= sure + unsure,
+        "{sure} certainly negative and {unsure} about zero of {n}; K has {negatives} negative"
+    );
     let v = ws.eigenvectors().unwrap();
     for i in 0..n {
         let col: Vec<f64> = (0..n).map(|r| v[(r, i)]).collect();

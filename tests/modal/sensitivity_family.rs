@@ -75,24 +75,10 @@ impl SystemFamily for Crane {
         let c = T::from_f64;
         let [chassis, boom, boom_length, jib_length, jib_x, bore, rod, k, bulk] =
             [p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8]];
-        let (x, y) = (Vec3::unit_x(), Vec3::unit_y());
+        let y = Vec3::unit_y();
         let chain = SerialChainBuilder::new()
-            .frame(
-                "heave",
-                Transform::identity(),
-                Joint::prismatic(Vec3::unit_z()),
-                RigidBody::massless(),
-            )
-            .frame(
-                "roll",
-                Transform::identity(),
-                Joint::revolute(x),
-                RigidBody::massless(),
-            )
-            .frame(
-                "pitch",
-                Transform::identity(),
-                Joint::revolute(y),
+            .supported_base(
+                ["heave", "roll", "pitch"],
                 RigidBody::cuboid(chassis, v3(0.0, 0.0, 0.0), c(6.0), c(2.4), c(1.2)),
             )
             .frame(
