@@ -6,6 +6,7 @@ mod bucket_linkage;
 mod constraints_four_bar;
 mod cylinder;
 mod element_forces;
+mod element_potentials;
 mod force_plan;
 #[path = "../system_common/mod.rs"]
 mod system_common;
