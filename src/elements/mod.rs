@@ -24,6 +24,31 @@
 //! with $\nabla^2 s$ exact from [`point_hessian`](crate::kinematics::point_hessian). The damping
 //! force $-c\,\dot s\,\nabla s$ equals $-C_e \dot q$ exactly.
 //!
+//! **Generic data, one energy.** The element data are generic over the scalar, `f64` by
+//! default so that every `f64` caller reads as before: [`Element<T>`](Element),
+//! [`PointSpring<T>`](PointSpring), [`SupportSpring<T>`](SupportSpring),
+//! [`JointSpring<T>`](JointSpring), [`HydraulicCylinder<T>`](HydraulicCylinder) with its
+//! [`CylinderSpec<T>`](CylinderSpec) and, through a linkage, its
+//! [`FourBarLinkage<T>`](FourBarLinkage) ([`FourBarSpec<T>`](FourBarSpec)), and their
+//! [`Attachment<T>`](Attachment)s (a [`PointForce`], which holds user closures and has no
+//! potential, stays `f64` in every `Element<T>`). Their constructors take the numbers in `T`
+//! and check them on their [`value`](crate::spatial::Scalar::value) with the errors of the
+//! `f64` ones; a locked cylinder's stiffness $k(l_\ell)$ is computed in `T` from the spec.
+//!
+//! [`Element::potential_at`] is the one definition of an element's energy $V_e$ (its part of
+//! $V$ in Lagrange's equations, eq. 2): from the world placements of the frames (as
+//! [`frame_transforms`](crate::kinematics::frame_transforms) gives them for $q$) and $q$, the
+//! measure $s$ by the generic functions of `measure.rs` (the distance of two points, the height
+//! of a point, a coordinate, the linkage's $l(q_k)$), then $\tfrac12 k (s - s_0)^2$. In
+//! [`Dual`](crate::spatial::Dual) coordinates its tangent is the exact $\partial V_e/\partial q$,
+//! nested the exact $B_e$ of eq. 6; with a `Dual` parameter of the element (a stiffness, a pin,
+//! a bore) the exact derivative of $V_e$ with respect to it, and, nesting the two, of $B_e(q^*)$.
+//! The `f64` [`Element::potential`] is `potential_at` at the placements of the workspace, so its
+//! value has that one code path. The `f64` gradient, Hessian, damping and forces below stay the
+//! closed forms above (allocation-free, on the coordinates between the frames, the benched inner
+//! loop); they are tested equal to the dual derivatives of `potential_at`
+//! (`tests/system/element_potentials.rs`).
+//!
 //! [`Element`] is an enum of the kinds (static dispatch). Its evaluation methods are the low
 //! level: they read the frame placements of a
 //! [`forward_kinematics`](crate::kinematics::forward_kinematics) at `q` already done on `ws`,
