@@ -201,6 +201,22 @@ impl<T: Scalar> Element<T> {
     /// derivative. [`potential`](Element::potential) is this at the `f64` placements of a
     /// workspace.
     ///
+    /// ```
+    /// use excavator_dynamics::elements::{Element, JointSpring};
+    /// use excavator_dynamics::spatial::Dual;
+    ///
+    /// // V = ½ κ (q − q₀)²: seeding κ gives ∂V/∂κ = ½ (q − q₀)², seeding q gives κ (q − q₀).
+    /// let by_stiffness: Element<Dual> =
+    ///     JointSpring::new("hinge", 0, Dual::variable(2.0e3), Dual::constant(0.1))?.into();
+    /// let v = by_stiffness.potential_at(&[], &[Dual::constant(0.3)])?;
+    /// assert!((v.re - 40.0).abs() < 1e-9 && (v.eps - 0.02).abs() < 1e-15);
+    /// let by_angle: Element<Dual> =
+    ///     JointSpring::new("hinge", 0, Dual::constant(2.0e3), Dual::constant(0.1))?.into();
+    /// let v = by_angle.potential_at(&[], &[Dual::variable(0.3)])?;
+    /// assert!((v.eps - 400.0).abs() < 1e-9);
+    /// # Ok::<(), excavator_dynamics::Error>(())
+    /// ```
+    ///
     /// # Errors
     /// Geometry errors: coinciding points, a cylinder out of stroke, a linkage that cannot be
     /// assembled (all tested on the values).
