@@ -106,7 +106,7 @@ fn linkage<T: Scalar>(chain: &KinematicTree, rocker: T) -> FourBarLinkage<T> {
         driven_pin: [c(-0.03), c(0.0), c(0.25)],
         branch: LinkageBranch::CounterClockwise,
     };
-    FourBarLinkage::new("bucket_linkage", chain, spec).unwrap()
+    FourBarLinkage::new("bucket_linkage", &chain.map(T::from_f64), spec).unwrap()
 }
 
 /// The two cylinders' lengths at [`Q`] with the nominal geometry (the strokes and locked
@@ -198,7 +198,7 @@ fn model<T: Scalar>(chain: &KinematicTree, p: &[T; 7], lengths: [f64; 2]) -> Vec
 /// The world placements of every frame at `q` (the generic forward kinematics).
 fn placements<T: Scalar>(chain: &KinematicTree, q: &[T]) -> Vec<Transform<T>> {
     let mut out = vec![Transform::identity(); chain.n_frames()];
-    frame_transforms::<T, _>(chain, q, &mut out);
+    frame_transforms(&chain.map(T::from_f64), q, &mut out);
     out
 }
 
@@ -508,6 +508,6 @@ fn generic_constructors_reject_bad_values_as_the_f64_ones() {
         driven_pin: s.driven_pin.map(c::<D1>),
         branch: s.branch,
     };
-    let dual = FourBarLinkage::new("l", &chain, dual_spec).unwrap_err();
+    let dual = FourBarLinkage::new("l", &chain.map(D1::from_f64), dual_spec).unwrap_err();
     assert_eq!(message(dual), message(real));
 }
