@@ -9,18 +9,12 @@
 //! $M$-orthonormal, $V^\mathsf{T} M V = I$, $V^\mathsf{T} K V = \operatorname{diag}\lambda$.
 //! $C$ is diagonalized by faer's self-adjoint eigendecomposition (Householder
 //! tridiagonalization and implicit QR) on the workspace's preallocated scratch, and so is the
-//! Cholesky factor of $M$ (faer's LLᵀ in place). The reduction and the back substitution are
-//! still hand-written loops on the workspace's buffers: faer's triangular solves are as fast
-//! (Cholesky, reduction and back substitution by hand gained 1.05× at n = 6 together,
-//! `benches/linalg.rs`, below the rule's 2×), but
-//! with them the finite-difference check of the exact eigenvalue sensitivities
-//! (`tests/modal/sensitivity_exact.rs`, relative 1e-5, limited by the differences' rounding) reached
-//! 1.01e-5 on the gravity parameter (8.0e-6 with the hand-written Cholesky, 2.1e-6 with faer's
-//! and these loops), so that switch waits for a test whose tolerance is not at the edge of
-//! the differences' rounding (docs/performance.md).
-//! The crate's rule is faer unless a hand-written kernel is at least 2× faster on a hot path;
-//! a hand-written Householder + QL solver gained 1.9× at n = 6 (docs/performance.md), so the
-//! eigendecomposition is faer's.
+//! Cholesky factor of $M$ (faer's LLᵀ in place), the reduction (two lower-triangular solves) and
+//! the back substitution (an upper-triangular solve with $L^\mathsf{T}$), all faer's routines on
+//! the workspace's buffers. The crate's rule is faer unless a hand-written kernel is at least 2×
+//! faster on a hot path: hand-written loops gained 1.05× for the Cholesky, reduction and back
+//! substitution at n = 6, and a hand-written Householder + QL solver 1.9× for the
+//! eigendecomposition (`benches/linalg.rs`, docs/performance.md), so every step is faer's.
 //!
 //! Why not faer's QZ (`gevd_real`) on the pencil $(K, M)$? Measured on random pairs with
 //! $\kappa(M) = 10^{10}$: QZ's normwise backward error stays at $\varepsilon$ (here:
@@ -59,6 +53,9 @@ use crate::error::{Error, Result};
 use crate::linalg::{exponent, llt_factor, llt_scratch, scale_pow2, SumOfSquares};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use faer::{ColMut, MatMut, MatRef, Par};
 
 /// What the last successful [`GeneralizedEigen::compute`] produced.
@@ -102,8 +99,6 @@ pub struct GeneralizedEigen {
     kshift: i32,
     /// Cholesky factor L of M (lower triangle), column-major.
     l: Vec<f64>,
-    /// Reciprocals of the diagonal of L.
-    linv: Vec<f64>,
     /// Reduced matrix C.
     c: Vec<f64>,
     /// Eigenvectors y of C (unsorted), column-major.
@@ -142,7 +137,6 @@ impl GeneralizedEigen {
             shift: vec![0; n],
             kshift: 0,
             l: vec![0.0; n * n],
-            linv: vec![0.0; n],
             c: vec![0.0; n * n],
             y: vec![0.0; n * n],
             raw: vec![0.0; n],
@@ -196,8 +190,8 @@ impl GeneralizedEigen {
         load_symmetric("M", m, n, tol, &mut self.m)?;
         load_symmetric("K", k, n, tol, &mut self.k)?;
         self.balance();
-        cholesky(n, &self.ms, &mut self.l, &mut self.linv, &mut self.mem)?;
-        reduce(n, &self.l, &self.linv, &self.k, &mut self.c);
+        cholesky(n, &self.ms, &mut self.l, &mut self.mem)?;
+        reduce(n, &self.l, &self.k, &mut self.c);
         let c = MatRef::from_column_major_slice(&self.c, n, n);
         let s = ColMut::from_slice_mut(&mut self.raw).as_diagonal_mut();
         let u = vectors.then(|| MatMut::from_column_major_slice_mut(&mut self.y, n, n));
@@ -231,9 +225,17 @@ impl GeneralizedEigen {
         }
         if vectors {
             for (dst, &src) in self.order.iter().enumerate() {
-                let w = &mut self.balanced_vectors[dst * n..(dst + 1) * n];
-                w.copy_from_slice(&self.y[src * n..(src + 1) * n]);
-                back_substitute(n, &self.l, &self.linv, w);
+                self.balanced_vectors[dst * n..(dst + 1) * n]
+                    .copy_from_slice(&self.y[src * n..(src + 1) * n]);
+            }
+            // V = L⁻ᵀ Y, every column at once.
+            solve_upper_triangular_in_place(
+                MatRef::from_column_major_slice(&self.l, n, n).transpose(),
+                MatMut::from_column_major_slice_mut(&mut self.balanced_vectors, n, n),
+                Par::Seq,
+            );
+            for dst in 0..n {
+                let w = &self.balanced_vectors[dst * n..(dst + 1) * n];
                 let col = &mut self.vectors[dst * n..(dst + 1) * n];
                 for (i, (v, &wi)) in col.iter_mut().zip(w.iter()).enumerate() {
                     *v = scale_pow2(wi, self.shift[i]);
@@ -358,18 +360,12 @@ impl core::fmt::Debug for GeneralizedEigen {
 
 /// Cholesky factorization $M = L L^\mathsf{T}$ of the symmetric `m` into the lower triangle of
 /// `l` (faer's LLᵀ in place on a copy, [`llt_factor`]; the strict upper triangle of `l` is never
-/// read), and the reciprocals of its diagonal into `linv`.
+/// read).
 ///
 /// Beyond the factorization's "pivot > 0", a pivot $l_{jj}^2$ that kept no more than $n\varepsilon$ of
 /// its diagonal entry $m_{jj}$ is rejected: $M$ is singular (or indefinite) to working precision
 /// and the eigenvalues would be meaningless.
-fn cholesky(
-    n: usize,
-    m: &[f64],
-    l: &mut [f64],
-    linv: &mut [f64],
-    mem: &mut MemBuffer,
-) -> Result<()> {
+fn cholesky(n: usize, m: &[f64], l: &mut [f64], mem: &mut MemBuffer) -> Result<()> {
     llt_factor(m, l, n, "M", mem)?;
     let threshold = n.max(1) as f64 * f64::EPSILON;
     for j in 0..n {
@@ -381,51 +377,28 @@ fn cholesky(
                 pivot: d * d,
             });
         }
-        linv[j] = 1.0 / d;
     }
     Ok(())
 }
 
-/// $C = L^{-1} K L^{-\mathsf{T}}$, symmetrized, both triangles stored.
-fn reduce(n: usize, l: &[f64], linv: &[f64], k: &[f64], c: &mut [f64]) {
-    // X = L⁻¹ K, column by column (forward substitution), stored transposed in c: since K is
-    // symmetric, column j of X is L⁻¹ k_j and Xᵀ = K L⁻ᵀ.
+/// $C = L^{-1} K L^{-\mathsf{T}}$, symmetrized, both triangles stored: $X = L^{-1}K$ by a
+/// lower-triangular solve, then (since $K$ is symmetric, $X^\mathsf{T} = K L^{-\mathsf{T}}$)
+/// $C = L^{-1}X^\mathsf{T}$ by another.
+fn reduce(n: usize, l: &[f64], k: &[f64], c: &mut [f64]) {
+    let l = MatRef::from_column_major_slice(l, n, n);
+    c.copy_from_slice(k);
+    solve_lower_triangular_in_place(l, MatMut::from_column_major_slice_mut(c, n, n), Par::Seq);
     for j in 0..n {
-        for i in 0..n {
-            let mut s = k[i + j * n];
-            for p in 0..i {
-                s -= l[i + p * n] * c[j + p * n];
-            }
-            c[j + i * n] = s * linv[i];
+        for i in (j + 1)..n {
+            c.swap(i + j * n, j + i * n);
         }
     }
-    // Now c holds Xᵀ (row j of c = column j of X). C = L⁻¹ Xᵀ: forward substitution on the
-    // columns of Xᵀ, done in place column by column (column j of Xᵀ is row j of X).
-    for j in 0..n {
-        for i in 0..n {
-            let mut s = c[i + j * n];
-            for p in 0..i {
-                s -= l[i + p * n] * c[p + j * n];
-            }
-            c[i + j * n] = s * linv[i];
-        }
-    }
+    solve_lower_triangular_in_place(l, MatMut::from_column_major_slice_mut(c, n, n), Par::Seq);
     for j in 0..n {
         for i in (j + 1)..n {
             let s = 0.5 * (c[i + j * n] + c[j + i * n]);
             c[i + j * n] = s;
             c[j + i * n] = s;
         }
-    }
-}
-
-/// Solves $L^\mathsf{T} v = y$ in place.
-fn back_substitute(n: usize, l: &[f64], linv: &[f64], v: &mut [f64]) {
-    for i in (0..n).rev() {
-        let mut s = v[i];
-        for p in (i + 1)..n {
-            s -= l[p + i * n] * v[p];
-        }
-        v[i] = s * linv[i];
     }
 }

@@ -217,22 +217,27 @@ fn eigenvalues(model: &ExcavatorModel, p: &[f64]) -> Vec<f64> {
     modal.modes().iter().map(|m| m.omega_squared()).collect()
 }
 
-/// ∂λ/∂p from the exact matrix derivatives against the central difference of the eigenvalues,
-/// h = 1e-4 of the parameter (truncation h²λ'''/6 ~ 1e-8 of λ, rounding ~1e-13/2h ~ 1e-9):
-/// relative 1e-5 (issue 8), against a floor of 1e-6 of (λ/|p|) for sensitivities that vanish
-/// to rounding.
+/// ∂λ/∂p from the exact matrix derivatives against the fourth-order central difference of the
+/// re-solved eigenvalues, h = 1e-3 of the parameter's magnitude: truncation h⁴λ⁽⁵⁾/30, a few
+/// 1e-14 of λ, and rounding ~1.5 δλ/h with δλ the eigenvalue's own rounding through the
+/// levelling, the equilibrium and the eigen-solver. Relative 1e-5 (issue 8), against a floor of
+/// 1e-6 of λ/|p| for sensitivities that vanish to rounding; obtained at most 2.7e-7 (∂λ₀/∂g
+/// ≈ 1e-4 at the locked pose, the smallest sensitivity checked). The second-order difference at
+/// h = 1e-4 used before had ten times the rounding and reached 1.01e-5 there when only the
+/// eigen-solver's rounding changed.
 fn check_eigen(model: &ExcavatorModel, label: &str) {
     let p = model.initial_values();
     let s = eigen_sensitivities(model, &p, &Default::default()).unwrap();
     for k in 0..p.len() {
-        let h = 1e-4 * model.typical_magnitude(k);
-        let mut pp = p.clone();
-        pp[k] = p[k] + h;
-        let lp = eigenvalues(model, &pp);
-        pp[k] = p[k] - h;
-        let lm = eigenvalues(model, &pp);
+        let h = 1e-3 * model.typical_magnitude(k);
+        let at = |d: f64| {
+            let mut pp = p.clone();
+            pp[k] = p[k] + d;
+            eigenvalues(model, &pp)
+        };
+        let (l2, l1, m1, m2) = (at(2.0 * h), at(h), at(-h), at(-2.0 * h));
         for i in 0..6 {
-            let fd = (lp[i] - lm[i]) / (2.0 * h);
+            let fd = (-l2[i] + 8.0 * l1[i] - 8.0 * m1[i] + m2[i]) / (12.0 * h);
             let an = s.d_lambda(i, k);
             let floor = 1e-6 * s.omega_squared(i).abs() / model.typical_magnitude(k);
             let err = (an - fd).abs() / fd.abs().max(floor);
