@@ -261,3 +261,54 @@ fn crane_eigenvalue_sensitivities_match_differences() {
         }
     }
 }
+
+/// Model updating runs on any family with its exact derivatives: eight of the crane's
+/// parameters recovered from its own mass and stiffness matrices (noise-free targets, every entry of the
+/// upper triangles) from a start 5 % off (further, the jib cylinder is out of its stroke at
+/// the locked pose), within bounds of ½ and 2 times the truth. A
+/// zero-residual problem: Levenberg–Marquardt converges quadratically, so 1e-8 relative (as the
+/// excavator's fit, `tests/modal/fit.rs`) leaves room for the ~1e-13 accuracy of q* in the
+/// targets.
+#[test]
+fn crane_parameters_are_recovered_by_model_updating() {
+    use excavator_dynamics::updating::{update_model, Bounds, FitOptions, MatrixKind, Targets};
+    let model = Crane::new(Configuration::Equilibrium, StiffnessChoice::Full);
+    let truth = VALUES.to_vec();
+    let (m, k) = model.matrices(&truth).unwrap();
+    let mut targets = Targets::new();
+    targets
+        .matrix(MatrixKind::Mass, m.as_ref(), 5, 1.0, 0.01)
+        .unwrap();
+    targets
+        .matrix(MatrixKind::Stiffness, k.as_ref(), 5, 1.0, 0.01)
+        .unwrap();
+    // The bulk modulus is held (its bounds within 1e-12 of the truth): M and K see the oil only
+    // through E·A²/V per cylinder, so E and the two cylinders' sizes are not identifiable
+    // together.
+    let held = |i: usize| NAMES[i] == "bulk_modulus";
+    let start: Vec<f64> = (0..truth.len())
+        .map(|i| {
+            let f = if held(i) {
+                1.0
+            } else if i % 2 == 0 {
+                1.05
+            } else {
+                0.95
+            };
+            truth[i] * f
+        })
+        .collect();
+    let bounds = Bounds::new(
+        (0..truth.len())
+            .map(|i| truth[i] * if held(i) { 1.0 - 1e-12 } else { 0.5 })
+            .collect(),
+        (0..truth.len())
+            .map(|i| truth[i] * if held(i) { 1.0 + 1e-12 } else { 2.0 })
+            .collect(),
+    )
+    .unwrap();
+    let fit = update_model(&model, &targets, &start, &bounds, &FitOptions::default()).unwrap();
+    for (i, (f, t)) in fit.values.iter().zip(&truth).enumerate() {
+        assert!((f / t - 1.0).abs() < 1e-8, "{}: {f} vs {t}", NAMES[i]);
+    }
+}
