@@ -110,7 +110,7 @@ fn configuration_of<F: SystemFamily + ?Sized>(
     })
 }
 
-/// The parameter vector `p` checked and lifted into `T`, parameter `k` seeded by `seed`.
+/// The parameter vector `p` lifted into `T` by `seed(value, is_parameter_k)`.
 fn seeded<T: Scalar>(p: &[f64], k: usize, seed: impl Fn(f64, bool) -> T) -> Vec<T> {
     p.iter()
         .enumerate()

@@ -61,9 +61,10 @@ pub enum Configuration {
     EquilibriumOffset(Vec<f64>),
 }
 
-/// The excavator as a [`ParametricModel`]: a base [`ExcavatorParams`] and [`Pose`], a subset of
-/// parameters selected by name, the [`Configuration`] and the stiffness (elastic, as the paper's
-/// $B$, or full with gravity). $M = A(q)$, $K = B(q)$.
+/// The excavator as a [`SystemFamily`] (and so a [`ParametricModel`] with exact derivatives): a
+/// base [`ExcavatorParams`] and [`Pose`], a subset of parameters selected by name, the
+/// [`Configuration`] and the stiffness (elastic, as the paper's $B$, or full with gravity).
+/// $M = A(q)$, $K = B(q)$ of the machine [`Excavator::new`] builds, by the same builder.
 ///
 /// A selected name may tie several parameters to one value with `&`:
 /// `"boom.iyy&boom.izz"` sets both moments of a slender boom together (its start value is the
