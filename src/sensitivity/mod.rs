@@ -73,7 +73,7 @@
 //! length (the oil stiffness varies on the scale $V_0/A_p \approx 0.1$ m, so the truncation
 //! is $(h/0.1\,\text{m})^4/30$; it falls as $h^4$ with the step, which the tests check).
 //! The exact derivatives need no re-solve of $q^*$ per step: 1.9 ms for 7 parameters of the
-//! excavator at $q^*$ against 2.4 ms by differences (`benches/updating.rs`, docs/validation.md).
+//! excavator at $q^*$ against 2.2 ms by differences (`benches/updating.rs`, docs/validation.md).
 //!
 //! # Parametric models
 //! A [`ParametricModel`] maps a parameter vector to $(M, K)$. Every [`SystemFamily`] is one,
