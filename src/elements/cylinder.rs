@@ -191,7 +191,8 @@ impl<T: Scalar> CylinderSpec<T> {
             format_args!("{name}.bulk_modulus"),
             self.bulk_modulus.value(),
         )?;
-        if !self.piston_area().value().is_finite() {
+        // Both areas: π/4·D·D can stay finite where the annulus's D·D − d·d overflows.
+        if !(self.piston_area().value().is_finite() && self.annulus_area().value().is_finite()) {
             return Err(Error::invalid(
                 format!("{name}.bore"),
                 bore,
