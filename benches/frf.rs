@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use excavator_dynamics::modal::{log_frequency_grid, ResponseQuantity};
 use excavator_dynamics::prelude::*;
-use excavator_dynamics::spatial::Vec3;
+use excavator_dynamics::test_models::digging_force_direction;
 use faer::c64;
 use std::hint::black_box;
 
@@ -14,7 +14,7 @@ fn bench_frf(c: &mut Criterion) {
     let mut solver = ex
         .seat_frf(
             &q,
-            Vec3::new(-0.8, 0.0, -0.6),
+            digging_force_direction(),
             ResponseQuantity::Acceleration,
         )
         .unwrap();

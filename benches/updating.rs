@@ -17,15 +17,7 @@ const BORES: [&str; 3] = [
     "bucket_cylinder.bore",
 ];
 
-const FAMILIES: [&str; 7] = [
-    "arm.mass",
-    "boom.iyy",
-    "arm_length",
-    "supports[0].stiffness",
-    "oil_bulk_modulus",
-    "bucket.com.x",
-    "bucket_cylinder.bore",
-];
+use excavator_dynamics::test_models::SENSITIVITY_FAMILIES as FAMILIES;
 
 fn bench(c: &mut Criterion) {
     let model = ExcavatorModel::bth600(&BORES).unwrap();

@@ -16,6 +16,10 @@
 //! point spring, a joint spring, a digging force), and [`excavator_system_unloaded`] without
 //! the force.
 //!
+//! ## The BTH-600
+//! [`SENSITIVITY_FAMILIES`] (one parameter of each family) and [`digging_force_direction`]
+//! (the FRF tests' force).
+//!
 //! ## ODE problems
 //! Small [`OdeSystem`](crate::ode::OdeSystem)s with their initial state and, where one exists,
 //! their exact solution: [`HarmonicOscillator`], [`Riccati`] ($y' = -2ty^2$),
@@ -39,10 +43,12 @@
 //! # Ok::<(), excavator_dynamics::Error>(())
 //! ```
 
+mod bth600;
 mod chains;
 mod ode;
 mod systems;
 
+pub use bth600::{digging_force_direction, SENSITIVITY_FAMILIES};
 pub use chains::{
     excavator_like, excavator_like_with_gravity, mixed_joints, DoublePendulum, FourBar, Pendulum,
     EXCAVATOR_LIKE_Q, EXCAVATOR_LIKE_QD, EXCAVATOR_LIKE_TAU,

@@ -5,7 +5,7 @@ use crate::counting_allocator::allocations_during as count;
 use excavator_dynamics::kinematics::point_motion;
 use excavator_dynamics::modal::ResponseQuantity;
 use excavator_dynamics::prelude::*;
-use excavator_dynamics::spatial::Vec3;
+use excavator_dynamics::test_models::digging_force_direction;
 use faer::c64;
 
 /// One test function only: the counter is global, and parallel tests would pollute it.
@@ -16,7 +16,7 @@ fn frf_and_seat_motion_allocate_nothing() {
     let mut solver = ex
         .seat_frf(
             &q,
-            Vec3::new(-0.8, 0.0, -0.6),
+            digging_force_direction(),
             ResponseQuantity::Acceleration,
         )
         .unwrap();

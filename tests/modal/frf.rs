@@ -209,8 +209,7 @@ fn fit_sine(t: &[f64], y: &[f64], w: f64) -> c64 {
 }
 
 fn seat_force_dir() -> Vec3 {
-    // Digging resistance: against the bucket's forward motion and upward (z is down).
-    Vec3::new(-0.8, 0.0, -0.6)
+    excavator_dynamics::test_models::digging_force_direction()
 }
 
 /// The FRF against a direct RK4 simulation of the linearized machine

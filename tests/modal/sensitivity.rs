@@ -19,17 +19,7 @@ fn eig(model: &ExcavatorModel, p: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>) {
     )
 }
 
-/// One parameter of each family: mass, inertia, length, stiffness, bulk modulus (and a mass
-/// centre coordinate and a cylinder bore).
-const FAMILIES: [&str; 7] = [
-    "arm.mass",
-    "boom.iyy",
-    "arm_length",
-    "supports[0].stiffness",
-    "oil_bulk_modulus",
-    "bucket.com.x",
-    "bucket_cylinder.bore",
-];
+use excavator_dynamics::test_models::SENSITIVITY_FAMILIES as FAMILIES;
 
 #[test]
 fn eigenvalue_sensitivities_match_central_differences_for_every_family() {
