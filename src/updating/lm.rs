@@ -165,7 +165,8 @@ pub struct LmReport {
     /// The 2-norm condition number of the scaled Jacobian $J D$ (`inf` if rank deficient).
     pub condition_number: f64,
     /// The covariance estimate $s^2 (J^\mathsf{T}J)^{-1}$, $s^2 = \lVert r\rVert^2/(m - n)$
-    /// (or 1 if $m \le n$), `None` if $J^\mathsf{T}J$ is singular.
+    /// (or 1 if $m \le n$), `None` if $J^\mathsf{T}J$ is singular or the estimate overflows
+    /// (residuals near the largest floating-point numbers).
     pub covariance: Option<Mat<f64>>,
     /// Which unknowns ended at a bound.
     pub at_bound: Vec<bool>,
@@ -437,6 +438,9 @@ fn condition_and_covariance(
         }
         for r in 0..n {
             cov[(r, c)] = s2 * scale[r] * e[r] * scale[c];
+            if !cov[(r, c)].is_finite() {
+                return (condition, None);
+            }
         }
     }
     (condition, Some(cov))
@@ -445,6 +449,19 @@ fn condition_and_covariance(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A covariance that overflows is no covariance (the fuzz suite found an `Ok` fit with
+    /// infinite standard errors: a target of 1e300 made $s^2$ overflow).
+    #[test]
+    fn an_overflowing_covariance_is_none() {
+        let h = [2.0, 0.0, 0.0, 3.0];
+        let (condition, cov) = condition_and_covariance(&h, 2, 4, 1.0, &[1.0, 1.0]);
+        assert!((condition - 1.5f64.sqrt()).abs() < 1e-15);
+        let cov = cov.unwrap();
+        assert!((cov[(0, 0)] - 0.5).abs() < 1e-15 && (cov[(1, 1)] - 1.0 / 3.0).abs() < 1e-15);
+        let (_, cov) = condition_and_covariance(&h, 2, 4, 1e308, &[1.0, 1.0]);
+        assert!(cov.is_none());
+    }
 
     /// Rosenbrock as least squares: r = (10(x1 − x0²), 1 − x0), minimum (1, 1) with r = 0.
     struct Rosenbrock;
