@@ -30,12 +30,12 @@ fn bench_cycle(c: &mut Criterion) {
     };
     let mut g = c.benchmark_group("hydraulic_cycle");
     g.sample_size(10);
-    let mut st = dig::radau(dim, 1e-6).unwrap();
+    let mut st = dig::radau(&sys, 1e-6).unwrap();
     let sol = integrate(&mut sys, &mut st, 0.0, &cycle.eq.state, dig::CYCLE_S, &io).unwrap();
     println!("hydraulic_cycle/radau5_16s_rtol1e-6: {:?}", sol.stats());
     g.bench_function("radau5_16s_rtol1e-6", |b| {
         b.iter(|| {
-            let mut st = dig::radau(dim, 1e-6).unwrap();
+            let mut st = dig::radau(&sys, 1e-6).unwrap();
             black_box(
                 integrate(
                     &mut sys,
@@ -52,7 +52,7 @@ fn bench_cycle(c: &mut Criterion) {
 
     // One step with the Jacobian and the LU pair reused: run to t = 2 s, then find an accepted
     // step after which the next one at the same h evaluates no Jacobian and factors nothing.
-    let mut st = dig::radau(dim, 1e-6).unwrap();
+    let mut st = dig::radau(&sys, 1e-6).unwrap();
     let mut x = integrate(&mut sys, &mut st, 0.0, &cycle.eq.state, 2.0, &io)
         .unwrap()
         .final_state()

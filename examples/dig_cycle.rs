@@ -2,7 +2,8 @@
 //! back. The slewing variant of the machine (seven coordinates, `Excavator::slewing_system`)
 //! with its boom, arm and bucket cylinders and a hydraulic swing motor as pressure-state
 //! drives fed by one pump with a relief valve, the digging resistance of the fundamental
-//! earth-moving equation at the cutting edge, integrated by Radau5 at rtol 1e-6.
+//! earth-moving equation at the cutting edge, integrated by Radau5 at rtol 1e-6 with each
+//! state's absolute tolerance rtol times its scale (`HydraulicSystem::state_scales`).
 //!
 //! ```text
 //! cargo run --release --example dig_cycle -- [--out DIR] [--quick] [--compare]
@@ -19,15 +20,17 @@
 //! weighted r.m.s. and VDV per axis with the A(8) and daily VDV of an 8-hour shift of such
 //! cycles, and the frozen-state natural frequencies at a few instants. `--quick` runs the first
 //! 1.5 s (the start of the dig) only: the CI form (`cargo test --example dig_cycle`).
-//! `--compare` also measures Radau5 at rtol 1e-6 against Dopri5 and Bs3 (rhs counts, errors
-//! against a Radau5 reference at rtol 1e-10, wall times): the figures of docs/performance.md.
+//! `--compare` also measures Radau5 at rtol 1e-6 against Dopri5, Bs3 (the same per-state
+//! tolerances) and the fixed-step RK4 (rhs counts, errors against a Radau5 reference at
+//! rtol = atol = 1e-10, wall times): the figures of docs/performance.md.
 
 use excavator_dynamics::excavator::SLEW;
 use excavator_dynamics::hydraulics::*;
 use excavator_dynamics::kinematics::point_motion;
 use excavator_dynamics::modal::frozen_state_analysis;
 use excavator_dynamics::ode::{
-    integrate, AdaptiveOptions, Bs3, Dopri5, IntegrateOptions, OdeSystem, Output, Radau5,
+    integrate, AdaptiveOptions, Bs3, Dopri5, IntegrateOptions, OdeSystem, Output, Radau5, Rk4,
+    Solution,
 };
 use excavator_dynamics::prelude::*;
 use excavator_dynamics::vibration::{
@@ -42,7 +45,7 @@ use std::time::Instant;
 mod model;
 #[path = "plot/svg.rs"]
 mod svg;
-use model::{radau, DigCycle, CYCLE_S, PUMP};
+use model::{absolute_tolerances, radau, DigCycle, CYCLE_S, PUMP};
 
 /// The quick form's duration, s.
 const QUICK_S: f64 = 1.5;
@@ -111,7 +114,7 @@ fn run(cli: &Cli) -> Result<()> {
         stops: sys.circuit().command_corners(),
         ..IntegrateOptions::default()
     };
-    let mut radau = radau(dim, 1e-6)?;
+    let mut radau = radau(&sys, 1e-6)?;
     let start = Instant::now();
     let sol = integrate(&mut sys, &mut radau, 0.0, &eq.state, t_end, &io)?;
     let wall = start.elapsed().as_secs_f64();
@@ -326,9 +329,10 @@ fn run(cli: &Cli) -> Result<()> {
     Ok(())
 }
 
-/// Radau5 at rtol 1e-6 against the explicit steppers (Dopri5 at three tolerances, Bs3): the
+/// Radau5 at rtol 1e-6 against the explicit steppers (Dopri5 and Bs3 at three tolerances each,
+/// with the same per-state absolute tolerances; RK4 at three fixed steps): the
 /// final state's errors against a Radau5 run at rtol 1e-10 (coordinates in m and rad;
-/// pressures relative), the rhs counts and the best of three wall times for Radau5 (the
+/// pressures relative), the rhs counts and the best and median of seven wall times for Radau5 (the
 /// issue's measurement; `--compare`). Every run stops at the valve schedules' corners.
 fn compare(sys: &mut HydraulicSystem<'_, SerialChain>, x0: &[f64], t_end: f64) -> Result<()> {
     let dim = sys.dim();
@@ -354,7 +358,7 @@ fn compare(sys: &mut HydraulicSystem<'_, SerialChain>, x0: &[f64], t_end: f64) -
     let mut walls = Vec::new();
     let mut radau_sol = None;
     for _ in 0..7 {
-        let mut st = radau(dim, 1e-6)?;
+        let mut st = radau(sys, 1e-6)?;
         let start = Instant::now();
         let sol = integrate(&mut *sys, &mut st, 0.0, x0, t_end, &io)?;
         walls.push(start.elapsed().as_secs_f64());
@@ -375,31 +379,58 @@ fn compare(sys: &mut HydraulicSystem<'_, SerialChain>, x0: &[f64], t_end: f64) -
         median * 1e3,
         best * 1e6 / (rs.accepted + rs.rejected) as f64
     );
-    let explicit: [(&str, f64); 4] = [
-        ("Dopri5", 1e-4),
-        ("Dopri5", 1e-6),
-        ("Dopri5", 1e-8),
-        ("Bs3", 1e-6),
-    ];
-    for (name, rtol) in explicit {
-        let tol = AdaptiveOptions::with_tolerances(rtol, rtol);
-        let start = Instant::now();
-        let sol = if name == "Bs3" {
-            integrate(&mut *sys, &mut Bs3::new(dim, tol)?, 0.0, x0, t_end, &io)?
-        } else {
-            integrate(&mut *sys, &mut Dopri5::new(dim, tol)?, 0.0, x0, t_end, &io)?
-        };
-        let wall = start.elapsed().as_secs_f64();
+    let report = |label: String, sol: &Solution, wall: f64| {
         let (dq, dp) = errors(sol.final_state());
         let s = sol.stats();
         println!(
-            "compare: {name} rtol {rtol:.0e}: {} rhs ({:.1}x Radau5's), {} steps, err q {dq:.1e}, err p {dp:.1e}, as accurate: {}, wall {:.1} ms",
+            "compare: {label}: {} rhs ({:.1}x Radau5's), {} steps, err q {dq:.1e}, err p {dp:.1e}, as accurate: {}, wall {:.1} ms",
             s.rhs_evaluations,
             s.rhs_evaluations as f64 / rs.rhs_evaluations as f64,
             s.accepted + s.rejected,
             dq <= rq && dp <= rp,
             wall * 1e3
         );
+    };
+    let explicit: [(&str, f64); 6] = [
+        ("Dopri5", 1e-4),
+        ("Dopri5", 1e-6),
+        ("Dopri5", 1e-8),
+        ("Bs3", 1e-6),
+        ("Bs3", 1e-7),
+        ("Bs3", 1e-8),
+    ];
+    for (name, rtol) in explicit {
+        let tol = AdaptiveOptions::with_tolerances(rtol, rtol);
+        let atol = absolute_tolerances(sys, rtol);
+        let start = Instant::now();
+        let sol = if name == "Bs3" {
+            let mut st = Bs3::new(dim, tol)?.with_absolute_tolerances(&atol)?;
+            integrate(&mut *sys, &mut st, 0.0, x0, t_end, &io)?
+        } else {
+            let mut st = Dopri5::new(dim, tol)?.with_absolute_tolerances(&atol)?;
+            integrate(&mut *sys, &mut st, 0.0, x0, t_end, &io)?
+        };
+        report(
+            format!("{name} rtol {rtol:.0e}"),
+            &sol,
+            start.elapsed().as_secs_f64(),
+        );
+    }
+    // The fixed-step RK4 (its steps shortened only to land on the stops).
+    for h in [6e-4, 4e-4, 2e-4] {
+        let fixed = IntegrateOptions {
+            step: Some(h),
+            ..io.clone()
+        };
+        let start = Instant::now();
+        match integrate(&mut *sys, &mut Rk4::new(dim), 0.0, x0, t_end, &fixed) {
+            Ok(sol) => report(
+                format!("Rk4 h {h:.0e}"),
+                &sol,
+                start.elapsed().as_secs_f64(),
+            ),
+            Err(e) => println!("compare: Rk4 h {h:.0e}: {e}"),
+        }
     }
     Ok(())
 }

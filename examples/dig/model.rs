@@ -174,12 +174,21 @@ impl DigCycle {
     }
 }
 
-/// Radau5 at rtol = atol = `rtol` as the run uses it: Hairer's settings for a system whose
-/// Jacobian costs many right-hand sides (`radau5.f`'s advice for `WORK(3)`): the Jacobian kept
-/// while the Newton iteration contracts at a rate up to 0.1, and the Newton tolerance 0.03
-/// (the top of `FNEWT`'s default range). docs/performance.md has the sweep that chose them.
-pub fn radau(dim: usize, rtol: f64) -> Result<Radau5> {
-    Radau5::new(dim, AdaptiveOptions::with_tolerances(rtol, rtol))?
+/// The absolute tolerances of the run at relative tolerance `rtol`: `rtol` times each state's
+/// characteristic magnitude ([`HydraulicSystem::state_scales`]: 1 m, 1 rad, 1 m/s, 1 rad/s,
+/// the pump's 250 bar for the pressures, one stroke and ω_v for the spools).
+pub fn absolute_tolerances(sys: &HydraulicSystem<'_, SerialChain>, rtol: f64) -> Vec<f64> {
+    sys.state_scales().iter().map(|x| rtol * x).collect()
+}
+
+/// Radau5 at relative tolerance `rtol` as the run uses it: the absolute tolerances of
+/// [`absolute_tolerances`], and Hairer's settings for a system whose Jacobian costs many
+/// right-hand sides (`radau5.f`'s advice for `WORK(3)`): the Jacobian kept while the Newton
+/// iteration contracts at a rate up to 0.1, and the Newton tolerance 0.03 (the top of
+/// `FNEWT`'s default range). docs/performance.md has the sweep that chose them.
+pub fn radau(sys: &HydraulicSystem<'_, SerialChain>, rtol: f64) -> Result<Radau5> {
+    Radau5::new(sys.dim(), AdaptiveOptions::with_tolerances(rtol, rtol))?
+        .with_absolute_tolerances(&absolute_tolerances(sys, rtol))?
         .with_jacobian_reuse(0.1)?
         .with_newton_tolerance(0.03)
 }

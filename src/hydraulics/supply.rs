@@ -145,4 +145,13 @@ impl Supply {
     pub fn has_state(&self) -> bool {
         matches!(self, Supply::Pump(_))
     }
+
+    /// The circuit's working pressure level, Pa: the constant supply pressure, or the pump's
+    /// relief setting.
+    pub fn nominal_pressure(&self) -> f64 {
+        match self {
+            Supply::ConstantPressure(p) => *p,
+            Supply::Pump(s) => s.relief_pressure,
+        }
+    }
 }

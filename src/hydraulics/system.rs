@@ -340,6 +340,46 @@ impl<'a, C: MultibodyChain> HydraulicSystem<'a, C> {
             .has_state()
             .then(|| 2 * self.mech.dof() + 4 * self.circuit.drives.len())
     }
+    /// The characteristic magnitude $X_m$ of each state component, in its SI unit, for the
+    /// error weights of an adaptive stepper: $\mathrm{atol}_m = \mathrm{rtol}\cdot X_m$ with
+    /// the steppers' `with_absolute_tolerances` ([`Radau5`](crate::ode::Radau5)'s,
+    /// [`Dopri5`](crate::ode::Dopri5)'s, [`Bs3`](crate::ode::Bs3)'s). One for the coordinates
+    /// and their rates (m, rad, m/s, rad/s) and for the spool positions (a fraction of the
+    /// stroke); the circuit's [`Supply::nominal_pressure`] for the chamber and supply
+    /// pressures (Pa); $\omega_v$ for each spool's velocity (1/s: a full stroke in
+    /// $1/\omega_v$). A single `atol` would otherwise weigh a pascal like a metre: at
+    /// $\mathrm{atol} = 10^{-6}$ a chamber near the vapour pressure is held to micro-pascals,
+    /// and the step size with it (docs/performance.md, the dig cycle).
+    ///
+    /// ```
+    /// use excavator_dynamics::hydraulics::*;
+    /// use excavator_dynamics::prelude::*;
+    /// let ex = Excavator::bth600();
+    /// let (frame, cylinders) = replace_locked_cylinders(&ex.system())?;
+    /// let mut circuit = HydraulicCircuit::new(Fluid::mineral_oil(), Supply::ConstantPressure(250e5))?;
+    /// let valve = ProportionalValve::new(2e-5)?;
+    /// circuit = circuit.with_drive(cylinders[0].clone(), valve, Command::Constant(0.0))?;
+    /// let sys = HydraulicSystem::new(&frame, circuit)?;
+    /// let x = sys.state_scales();
+    /// assert_eq!(x[sys.pressure_index(0)], 250e5);
+    /// assert_eq!(x[sys.spool_index(0) + 1], valve.natural_frequency);
+    /// # Ok::<(), excavator_dynamics::Error>(())
+    /// ```
+    pub fn state_scales(&self) -> Vec<f64> {
+        let p = self.circuit.supply.nominal_pressure();
+        let mut x = vec![1.0; self.dim()];
+        for (i, d) in self.circuit.drives.iter().enumerate() {
+            let (pa, xv) = (self.pressure_index(i), self.spool_index(i));
+            x[pa] = p;
+            x[pa + 1] = p;
+            x[xv + 1] = d.valve.natural_frequency;
+        }
+        if let Some(s) = self.supply_index() {
+            x[s] = p;
+        }
+        x
+    }
+
     /// The pin distance and its rate $(l_i, \dot l_i)$ of drive `i` at the last evaluation of
     /// [`rhs`](OdeSystem::rhs).
     pub fn last_kinematics(&self, i: usize) -> [f64; 2] {

@@ -87,6 +87,34 @@ impl Dopri5 {
     pub fn options(&self) -> &AdaptiveOptions {
         &self.core.opts
     }
+
+    /// The same stepper with one absolute tolerance per state component (Hairer's
+    /// `ITOL = 1`, scipy's array `atol`), in place of [`AdaptiveOptions::atol`]: the error
+    /// weight of component $m$ becomes $\mathrm{atol}_m + \mathrm{rtol}\,|x_m|$. For a state
+    /// of mixed units (metres, radians, pascals), $\mathrm{atol}_m = \mathrm{rtol}\cdot X_m$
+    /// with $X_m$ the component's characteristic magnitude.
+    ///
+    /// ```
+    /// use excavator_dynamics::ode::{AdaptiveOptions, Dopri5};
+    /// let st = Dopri5::new(2, AdaptiveOptions::with_tolerances(1e-6, 1e-9))?
+    ///     .with_absolute_tolerances(&[1e-6, 25.0])?; // metres, pascals
+    /// assert_eq!(st.absolute_tolerances(), &[1e-6, 25.0]);
+    /// # Ok::<(), excavator_dynamics::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) unless `atol` has one
+    /// entry per state; [`Error::InvalidOption`](crate::Error::InvalidOption) (`atol`) for a
+    /// negative or non-finite entry, or a zero one when `rtol = 0`.
+    pub fn with_absolute_tolerances(mut self, atol: &[f64]) -> Result<Self> {
+        self.core.weights.set_absolute(atol)?;
+        Ok(self)
+    }
+
+    /// The absolute tolerance of each state component.
+    pub fn absolute_tolerances(&self) -> &[f64] {
+        self.core.weights.absolute()
+    }
 }
 
 impl Stepper for Dopri5 {

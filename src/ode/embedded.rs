@@ -6,9 +6,11 @@
 //!
 //! $$ \mathrm{err} = \sqrt{\frac1n \sum_{m=1}^{n}
 //!     \left(\frac{h \sum_i e_i k_{i,m}}{sk_m}\right)^2 }, \qquad
-//!    sk_m = \mathrm{atol} + \mathrm{rtol}\,\max(|x_{n,m}|, |x_{n+1,m}|) ; $$
+//!    sk_m = \mathrm{atol}_m + \mathrm{rtol}\,\max(|x_{n,m}|, |x_{n+1,m}|) ; $$
 //!
-//! the step is accepted when $\mathrm{err} \le 1$.
+//! with $\mathrm{atol}_m$ the absolute tolerance of component $m$ ([`AdaptiveOptions::atol`]
+//! unless set per component by `with_absolute_tolerances`); the step is accepted when
+//! $\mathrm{err} \le 1$.
 //!
 //! **PI control** (Lund stabilisation; `dopri5.f`; Hairer & Wanner II, §IV.2): with $q$ the order of
 //! the embedded solution and $\alpha = 1/(q+1) - 0.75\beta$,
@@ -30,6 +32,7 @@
 use super::options::AdaptiveOptions;
 use super::stepper::check_step;
 use super::tableau::{accumulate, explicit_stages, ButcherTableau};
+use super::tolerance::ErrorWeights;
 use super::{OdeSystem, Stats, StepOutcome};
 use crate::error::check_len;
 use crate::{Error, Result};
@@ -39,6 +42,8 @@ use crate::{Error, Result};
 pub(crate) struct EmbeddedCore<const S: usize> {
     pub(crate) n: usize,
     pub(crate) opts: AdaptiveOptions,
+    /// The error weights (`opts.rtol`, one `atol` per component).
+    pub(crate) weights: ErrorWeights,
     pub(crate) tab: &'static ButcherTableau<S>,
     /// Stages, contiguous: `k[i*n..(i+1)*n]`.
     pub(crate) k: Vec<f64>,
@@ -77,6 +82,7 @@ impl<const S: usize> EmbeddedCore<S> {
         debug_assert!(tab.fsal && tab.embedded_order > 0);
         Ok(Self {
             n: dim,
+            weights: ErrorWeights::new(&options, dim),
             opts: options,
             tab,
             k: vec![0.0; S * dim],
@@ -91,11 +97,6 @@ impl<const S: usize> EmbeddedCore<S> {
             dense_h: 0.0,
             stats: Stats::default(),
         })
-    }
-
-    #[inline]
-    fn scale(&self, a: f64, b: f64) -> f64 {
-        self.opts.atol + self.opts.rtol * a.abs().max(b.abs())
     }
 
     /// Resets the counters and the controller, evaluates `k1 = f(t0, x0)` and returns the first
@@ -130,7 +131,7 @@ impl<const S: usize> EmbeddedCore<S> {
                     k1,
                     &mut self.xs,
                     &mut rest[..n],
-                    &self.opts,
+                    &self.weights,
                     self.h_max,
                     self.tab.order,
                 )
@@ -165,8 +166,8 @@ impl<const S: usize> EmbeddedCore<S> {
         self.err_v.fill(0.0);
         accumulate(&mut self.err_v, h, &self.tab.e, &self.k);
         let mut sum = 0.0;
-        for ((ev, xm), xn) in self.err_v.iter().zip(x).zip(&self.xs) {
-            sum += (ev / self.scale(*xm, *xn)).powi(2);
+        for (m, ((ev, xm), xn)) in self.err_v.iter().zip(x).zip(&self.xs).enumerate() {
+            sum += (ev / self.weights.weight(m, xm.abs().max(xn.abs()))).powi(2);
         }
         let err = if n == 0 { 0.0 } else { (sum / n as f64).sqrt() };
         // A candidate that overflowed can still give a finite (zero) error estimate, its scale
@@ -303,14 +304,14 @@ pub(crate) fn initial_step<Sys: OdeSystem + ?Sized>(
     f0: &[f64],
     xs: &mut [f64],
     f1: &mut [f64],
-    opts: &AdaptiveOptions,
+    weights: &ErrorWeights,
     h_max: f64,
     order: u32,
 ) -> Result<f64> {
-    let scale = |a: f64| opts.atol + opts.rtol * a.abs();
+    let scale = |m: usize, a: f64| weights.weight(m, a.abs());
     let (mut dnf, mut dny) = (0.0, 0.0);
-    for (xm, fm) in x0.iter().zip(f0) {
-        let sk = scale(*xm);
+    for (m, (xm, fm)) in x0.iter().zip(f0).enumerate() {
+        let sk = scale(m, *xm);
         dnf += (fm / sk).powi(2);
         dny += (xm / sk).powi(2);
     }
@@ -326,8 +327,8 @@ pub(crate) fn initial_step<Sys: OdeSystem + ?Sized>(
     }
     system.rhs(t0 + h, xs, f1)?;
     let mut der2 = 0.0;
-    for ((xm, f1m), f0m) in x0.iter().zip(f1.iter()).zip(f0) {
-        der2 += ((f1m - f0m) / scale(*xm)).powi(2);
+    for (m, ((xm, f1m), f0m)) in x0.iter().zip(f1.iter()).zip(f0).enumerate() {
+        der2 += ((f1m - f0m) / scale(m, *xm)).powi(2);
     }
     let der2 = der2.sqrt() / h;
     let der12 = der2.abs().max(dnf.sqrt());

@@ -17,6 +17,9 @@
 //!   size), Jacobian and LU reuse, Gustafsson's predictive step control and collocation dense
 //!   output. The Jacobian comes from [`OdeSystem::jacobian`] (forward differences,
 //!   [`finite_difference_jacobian`], unless the system overrides it);
+//! - per-component absolute tolerances for every adaptive stepper (`with_absolute_tolerances`
+//!   of [`Dopri5`], [`Bs3`] and [`Radau5`]: error weights $\mathrm{atol}_m +
+//!   \mathrm{rtol}\,|x_m|$, for states of mixed units);
 //! - [`integrate`] / [`integrate_with_observer`]: output at every step, on a time grid or at the
 //!   end only, an observer that may stop the run, a blow-up bound, work [`Stats`];
 //! - problems with known solutions (harmonic oscillator, $y' = -2ty^2$, Arenstorf orbit, van
@@ -69,6 +72,7 @@ mod state_order;
 mod stepper;
 mod system;
 pub mod tableau;
+mod tolerance;
 
 pub use bs3::Bs3;
 pub use dopri5::Dopri5;

@@ -151,8 +151,7 @@ fn hydraulic_rhs_allocates_nothing() {
     // valves, the edge in the soil), through `Stepper::step` as the driver calls it.
     let cycle = dig::DigCycle::new().unwrap();
     let mut sys = cycle.system().unwrap();
-    let dim = sys.dim();
-    let mut st = dig::radau(dim, 1e-6).unwrap();
+    let mut st = dig::radau(&sys, 1e-6).unwrap();
     let io = IntegrateOptions {
         output: Output::Final,
         stops: sys.circuit().command_corners(),

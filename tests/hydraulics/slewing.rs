@@ -310,7 +310,7 @@ fn swing_braking_pressure(cycle: &dig::DigCycle) -> f64 {
         max_steps: 1_000_000,
         ..IntegrateOptions::default()
     };
-    let mut radau = dig::radau(sys.dim(), 1e-6).unwrap();
+    let mut radau = dig::radau(&sys, 1e-6).unwrap();
     let sol = integrate(&mut sys, &mut radau, 0.0, &cycle.eq.state, 10.0, &io).unwrap();
     (0..sol.len())
         .map(|i| {

@@ -5,3 +5,4 @@
 mod ode;
 mod ode_proptest;
 mod radau5;
+mod tolerances;

@@ -9,6 +9,7 @@ use self::newton_matrices::NewtonMatrices;
 use super::embedded::{check_start, dense_theta, initial_step};
 use super::options::AdaptiveOptions;
 use super::stepper::check_step;
+use super::tolerance::ErrorWeights;
 use super::{OdeSystem, Stats, StepOutcome, Stepper};
 use crate::error::check_len;
 use crate::{Error, Result};
@@ -18,7 +19,6 @@ const NIT: usize = 7;
 /// The default of [`Radau5::with_jacobian_reuse`]: a Newton contraction rate at most this lets
 /// the Jacobian be reused (`THET` of `radau5.f`, `WORK(3)`, default 0.001).
 const THET: f64 = 0.001;
-const DEBUG_STEPS: bool = false;
 /// The defaults of [`Radau5::with_step_size_window`]: the step is kept (and the LU factors
 /// reused) when `QUOT1` $\le h_{new}/h \le$ `QUOT2` (`WORK(5)`, `WORK(6)` of `radau5.f`).
 const QUOT1: f64 = 1.0;
@@ -57,8 +57,9 @@ const MAX_NEWTON_FAILURES: usize = 50;
 ///
 /// one real and one complex $n \times n$ system, factored once per (Jacobian, $h$) with partial
 /// pivoting (faer); then $W \leftarrow W + \Delta W$, $Z = (T \otimes I) W$. With
-/// $\|\Delta W\|$ the $sc$-weighted RMS norm over the $3n$ components, $sc_m = \mathrm{atol} +
-/// \mathrm{rtol}\,|x_{n,m}|$, and the contraction estimate $\Theta_k = \|\Delta W_k\| /
+/// $\|\Delta W\|$ the $sc$-weighted RMS norm over the $3n$ components, $sc_m = \mathrm{atol}_m +
+/// \mathrm{rtol}\,|x_{n,m}|$ ($\mathrm{atol}_m$ = `atol` unless set per component by
+/// [`with_absolute_tolerances`](Self::with_absolute_tolerances)), and the contraction estimate $\Theta_k = \|\Delta W_k\| /
 /// \|\Delta W_{k-1}\|$ (geometric mean of the last two from $k = 3$), the iteration stops when
 /// $\eta_k \|\Delta W_k\| \le \kappa$, $\eta_k = \Theta_k / (1 - \Theta_k)$, $\kappa =
 /// \max(10\varepsilon/\mathrm{rtol}, \min(0.03, \mathrm{rtol}^{1/2}))$ (`FNEWT`); $\eta$ is
@@ -183,7 +184,8 @@ pub struct Radau5 {
     w: Vec<f64>,
     /// Stage state / scratch.
     xs: Vec<f64>,
-    /// Error weights $sc_m$.
+    /// The tolerances, and the error weights $sc_m$ of the current step.
+    weights: ErrorWeights,
     scal: Vec<f64>,
     /// $\frac1h \sum_i d_i z_i$ and the error estimate.
     ez: Vec<f64>,
@@ -251,6 +253,7 @@ impl Radau5 {
             z: vec![0.0; 3 * dim],
             w: vec![0.0; 3 * dim],
             xs: vec![0.0; dim],
+            weights: ErrorWeights::new(&options, dim),
             scal: vec![0.0; dim],
             ez: vec![0.0; dim],
             err_v: vec![0.0; dim],
@@ -270,6 +273,35 @@ impl Radau5 {
     /// The options this stepper was built with.
     pub fn options(&self) -> &AdaptiveOptions {
         &self.opts
+    }
+
+    /// The same stepper with one absolute tolerance per state component (Hairer's
+    /// `ITOL = 1`, scipy's array `atol`), in place of [`AdaptiveOptions::atol`]: the error
+    /// weight of component $m$ becomes $sc_m = \mathrm{atol}_m + \mathrm{rtol}\,|x_{n,m}|$,
+    /// in the error estimate and in the Newton norm. For a state of mixed units (metres,
+    /// radians, pascals), $\mathrm{atol}_m = \mathrm{rtol}\cdot X_m$ with $X_m$ the
+    /// component's characteristic magnitude, e.g.
+    /// [`HydraulicSystem::state_scales`](crate::hydraulics::HydraulicSystem::state_scales).
+    ///
+    /// ```
+    /// use excavator_dynamics::ode::{AdaptiveOptions, Radau5};
+    /// let st = Radau5::new(2, AdaptiveOptions::with_tolerances(1e-6, 1e-9))?
+    ///     .with_absolute_tolerances(&[1e-6, 25.0])?; // metres, pascals
+    /// assert_eq!(st.absolute_tolerances(), &[1e-6, 25.0]);
+    /// # Ok::<(), excavator_dynamics::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] unless `atol` has one entry per state;
+    /// [`Error::InvalidOption`] (`atol`) for a negative or non-finite entry.
+    pub fn with_absolute_tolerances(mut self, atol: &[f64]) -> Result<Self> {
+        self.weights.set_absolute(atol)?;
+        Ok(self)
+    }
+
+    /// The absolute tolerance of each state component.
+    pub fn absolute_tolerances(&self) -> &[f64] {
+        self.weights.absolute()
     }
 
     /// The same stepper with the Jacobian reused after an accepted step whenever the Newton
@@ -675,7 +707,7 @@ impl Stepper for Radau5 {
                     &self.f0,
                     &mut self.xs,
                     &mut self.err_v,
-                    &self.opts,
+                    &self.weights,
                     self.h_max,
                     4,
                 )
@@ -711,31 +743,16 @@ impl Stepper for Radau5 {
             }
             self.lu_h = h;
         }
-        for (s, xm) in self.scal.iter_mut().zip(x.iter()) {
-            *s = self.opts.atol + self.opts.rtol * xm.abs();
+        for (m, (s, xm)) in self.scal.iter_mut().zip(x.iter()).enumerate() {
+            *s = self.weights.weight(m, xm.abs());
         }
         self.starting_values(h);
         let (iterations, theta) = match self.newton(system, t, x, h)? {
             Newton::Converged { iterations, theta } => (iterations, theta),
-            Newton::Failed { factor } => {
-                if DEBUG_STEPS {
-                    eprintln!("NFAIL {t:.6} {h:.3e}");
-                }
-                return self.newton_failed(t, h, factor);
-            }
+            Newton::Failed { factor } => return self.newton_failed(t, h, factor),
         };
         self.newton_failures = 0;
         let err = self.estimate_error(system, t, x, h)?;
-        if DEBUG_STEPS {
-            let (mut km, mut vm) = (0, 0.0);
-            for (k, (e, s)) in self.err_v.iter().zip(&self.scal).enumerate() {
-                if (e / s).abs() > vm {
-                    vm = (e / s).abs();
-                    km = k;
-                }
-            }
-            eprintln!("STEP {t:.6} {h:.3e} {err:.3e} {iterations} {km}");
-        }
 
         // Gustafsson's controller (H&W II eq. (8.25); radau5.f after label 40).
         let o = &self.opts;
