@@ -74,7 +74,9 @@ pub struct Workspace {
     pub(crate) wrench: Vec<Wrench>,
     /// The segments of a chain that stores none, assembled on each call.
     pub(crate) segments: Vec<Segment>,
-    /// Inertia matrix, column-major `dof × dof`.
+    /// Inertia matrix, column-major `dof × dof`. Only the composite-rigid-body kernels write
+    /// it, and only the entries of related pairs (a coordinate and its ancestors): the others
+    /// (different branches of a tree) keep the zeros it is made with.
     pub(crate) mass: Vec<f64>,
     /// Nonlinear effects `c(q, q̇) + g(q)`, length `dof`.
     pub(crate) bias: Vec<f64>,

@@ -11,7 +11,7 @@
 //!
 //! In its own frame a segment's motion subspace is constant: $S_k = (a, 0)$ for a revolute joint
 //! about $a$, $(0, a)$ for a prismatic one, so $S_k^\mathsf{T} W$ and $I S_k$ pick components
-//! when $a$ is a coordinate axis.
+//! when $a$ is a coordinate axis (and negate them when it is the opposite of one).
 
 use crate::chain::{JointShape, Segment};
 use crate::spatial::{Axis, Motion, Scalar, SpatialInertia, Vec3, Wrench};
@@ -102,6 +102,9 @@ fn along<T: Scalar>(a: Axis<T>, v: Vec3<T>) -> T {
         Axis::X => v.x,
         Axis::Y => v.y,
         Axis::Z => v.z,
+        Axis::NegX => -v.x,
+        Axis::NegY => -v.y,
+        Axis::NegZ => -v.z,
         Axis::Other(a) => a.dot(v),
     }
 }
@@ -131,6 +134,9 @@ pub(crate) fn inertia_times_subspace<T: Scalar>(
                 Axis::X => Vec3::new(xx, xy, xz),
                 Axis::Y => Vec3::new(xy, yy, yz),
                 Axis::Z => Vec3::new(xz, yz, zz),
+                Axis::NegX => -Vec3::new(xx, xy, xz),
+                Axis::NegY => -Vec3::new(xy, yy, yz),
+                Axis::NegZ => -Vec3::new(xz, yz, zz),
                 Axis::Other(a) => return si.mul_motion(Motion::new(a, Vec3::zeros())),
             };
             Wrench::new(moment, a.cross_scaled(h, -T::one()))

@@ -134,7 +134,8 @@ pub(crate) fn crba<C: MultibodyChain + ?Sized>(chain: &C, ws: &mut Workspace, q:
 /// Column `k` of $A$ for `k = n − 1, …, 0` (and row `k`, by symmetry): the composite inertia
 /// $I^c_k$ of segment `k`'s subtree in frame `k` moving with $S_k$, its momentum carried up to
 /// each ancestor `j` and projected on $S_j$; then $I^c_k$ is carried to the parent's frame and
-/// added to the parent's composite. Entries of unrelated pairs (different branches) are zero.
+/// added to the parent's composite. Entries of unrelated pairs (different branches) are left
+/// as they are (zero).
 #[inline(always)]
 fn crba_kernel<P: Parents, T: Scalar>(
     p: P,
@@ -147,8 +148,9 @@ fn crba_kernel<P: Parents, T: Scalar>(
     let n = p.len();
     let (segments, sin_cos, q) = (&segments[..n], &sin_cos[..n], &q[..n]);
     let (mass, composite) = (&mut mass[..n * n], &mut composite[..n]);
+    // The entries of unrelated pairs are never written: `mass` holds zeros there from its
+    // construction (the workspace's, or the caller's).
     if !P::SERIAL {
-        mass.fill(T::zero());
         for (c, seg) in composite.iter_mut().zip(segments) {
             *c = seg.inertia;
         }

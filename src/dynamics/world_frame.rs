@@ -61,7 +61,7 @@ pub(crate) fn crba_world(ws: &mut Workspace) {
 /// Column `k` of $A$ for `k = n − 1, …, 0` (and row `k`, by symmetry): the composite inertia
 /// of segment `k`'s subtree moving with $S_k$, projected on $S_k$ and on the subspace of each
 /// ancestor; then the composite is added to the parent's (at the world origin a plain sum).
-/// Entries of unrelated pairs (different branches) are zero.
+/// Entries of unrelated pairs (different branches) are left as they are (zero).
 #[inline(always)]
 fn crba_world_kernel<P: Parents>(
     p: P,
@@ -73,8 +73,8 @@ fn crba_world_kernel<P: Parents>(
     let n = p.len();
     let (subspace, inertia) = (&subspace[..n], &inertia[..n]);
     let (composite, mass) = (&mut composite[..n], &mut mass[..n * n]);
+    // The entries of unrelated pairs are never written: zero since the workspace was made.
     if !P::SERIAL {
-        mass.fill(0.0);
         composite.copy_from_slice(inertia);
     }
     // A serial chain's composite is the running sum over the segments below (in registers).

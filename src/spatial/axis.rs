@@ -1,5 +1,6 @@
 //! Rotations about a joint axis applied to vectors and spatial inertias, with the short form for
-//! an axis along a coordinate axis.
+//! an axis along a coordinate axis or against one (a rotation about $-n$ by an angle is the
+//! rotation about $n$ by the opposite angle: the sine changes sign, exactly).
 //!
 //! A rotation by the angle with sine $s$ and cosine $c$ about the coordinate axis $n$ changes
 //! only the two components $(i, j)$ that follow $n$ cyclically (x: (y, z), y: (z, x), z: (x, y)):
@@ -11,7 +12,8 @@
 
 use super::{rot_axis_sin_cos, Mat3, Scalar, SpatialInertia, Vec3};
 
-/// A joint axis: one of the frame's coordinate axes, or any other unit vector.
+/// A joint axis: one of the frame's coordinate axes, the opposite of one, or any other unit
+/// vector.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Axis<T = f64> {
     /// The x axis.
@@ -20,6 +22,12 @@ pub(crate) enum Axis<T = f64> {
     Y,
     /// The z axis.
     Z,
+    /// The x axis reversed, $-e_x$.
+    NegX,
+    /// The y axis reversed, $-e_y$.
+    NegY,
+    /// The z axis reversed, $-e_z$.
+    NegZ,
     /// Any other unit vector.
     Other(Vec3<T>),
 }
@@ -60,12 +68,19 @@ impl<T: Scalar> Axis<T> {
     /// form, a computed one that differs in the last bit the general form, equally exact).
     pub(crate) fn classify(a: Vec3<T>) -> Self {
         let is = |u: Vec3<T>| a.x.exact_eq(u.x) && a.y.exact_eq(u.y) && a.z.exact_eq(u.z);
+        let neg = |u: Vec3<T>| is(Vec3::new(-u.x, -u.y, -u.z));
         if is(Vec3::unit_x()) {
             Axis::X
         } else if is(Vec3::unit_y()) {
             Axis::Y
         } else if is(Vec3::unit_z()) {
             Axis::Z
+        } else if neg(Vec3::unit_x()) {
+            Axis::NegX
+        } else if neg(Vec3::unit_y()) {
+            Axis::NegY
+        } else if neg(Vec3::unit_z()) {
+            Axis::NegZ
         } else {
             Axis::Other(a)
         }
@@ -74,10 +89,14 @@ impl<T: Scalar> Axis<T> {
     /// The axis as a vector.
     #[inline(always)]
     pub(crate) fn vector(self) -> Vec3<T> {
+        let e = |n: usize| unit(n, T::one());
         match self {
-            Axis::X => Vec3::unit_x(),
-            Axis::Y => Vec3::unit_y(),
-            Axis::Z => Vec3::unit_z(),
+            Axis::X => e(0),
+            Axis::Y => e(1),
+            Axis::Z => e(2),
+            Axis::NegX => -e(0),
+            Axis::NegY => -e(1),
+            Axis::NegZ => -e(2),
             Axis::Other(a) => a,
         }
     }
@@ -89,6 +108,9 @@ impl<T: Scalar> Axis<T> {
             Axis::X => Vec3::new(v.x + x, v.y, v.z),
             Axis::Y => Vec3::new(v.x, v.y + x, v.z),
             Axis::Z => Vec3::new(v.x, v.y, v.z + x),
+            Axis::NegX => Vec3::new(v.x - x, v.y, v.z),
+            Axis::NegY => Vec3::new(v.x, v.y - x, v.z),
+            Axis::NegZ => Vec3::new(v.x, v.y, v.z - x),
             Axis::Other(a) => v + a.scale(x),
         }
     }
@@ -97,9 +119,12 @@ impl<T: Scalar> Axis<T> {
     #[inline(always)]
     pub(crate) fn cross_scaled(self, v: Vec3<T>, x: T) -> Vec3<T> {
         match self {
-            Axis::X => Vec3::new(T::zero(), v.z * x, -(v.y * x)),
-            Axis::Y => Vec3::new(-(v.z * x), T::zero(), v.x * x),
-            Axis::Z => Vec3::new(v.y * x, -(v.x * x), T::zero()),
+            Axis::X => cross_unit(0, v, x),
+            Axis::Y => cross_unit(1, v, x),
+            Axis::Z => cross_unit(2, v, x),
+            Axis::NegX => cross_unit(0, v, -x),
+            Axis::NegY => cross_unit(1, v, -x),
+            Axis::NegZ => cross_unit(2, v, -x),
             Axis::Other(a) => v.cross(a.scale(x)),
         }
     }
@@ -108,9 +133,12 @@ impl<T: Scalar> Axis<T> {
     #[inline(always)]
     pub(crate) fn rotate(self, v: Vec3<T>, s: T, c: T) -> Vec3<T> {
         match self {
-            Axis::X => Vec3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z),
-            Axis::Y => Vec3::new(s * v.z + c * v.x, v.y, c * v.z - s * v.x),
-            Axis::Z => Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z),
+            Axis::X => rotate_unit(0, v, s, c),
+            Axis::Y => rotate_unit(1, v, s, c),
+            Axis::Z => rotate_unit(2, v, s, c),
+            Axis::NegX => rotate_unit(0, v, -s, c),
+            Axis::NegY => rotate_unit(1, v, -s, c),
+            Axis::NegZ => rotate_unit(2, v, -s, c),
             Axis::Other(a) => rot_axis_sin_cos(a, s, c).mul_vec(v),
         }
     }
@@ -125,18 +153,67 @@ impl<T: Scalar> Axis<T> {
     /// frame rotated by `R`: first moment `R h`, rotational inertia `R I Rᵀ`.
     #[inline(always)]
     pub(crate) fn rotate_inertia(self, si: &SpatialInertia<T>, s: T, c: T) -> SpatialInertia<T> {
-        let t = si.inertia_origin;
-        let inertia_origin = match self {
-            Axis::X => turn_tensor(t, 0, [1, 2], s, c),
-            Axis::Y => turn_tensor(t, 1, [2, 0], s, c),
-            Axis::Z => turn_tensor(t, 2, [0, 1], s, c),
-            Axis::Other(a) => return si.rotated(&rot_axis_sin_cos(a, s, c)),
-        };
-        SpatialInertia {
-            first_moment: self.rotate(si.first_moment, s, c),
-            inertia_origin,
-            ..*si
+        match self {
+            Axis::X => rotate_inertia_unit(0, si, s, c),
+            Axis::Y => rotate_inertia_unit(1, si, s, c),
+            Axis::Z => rotate_inertia_unit(2, si, s, c),
+            Axis::NegX => rotate_inertia_unit(0, si, -s, c),
+            Axis::NegY => rotate_inertia_unit(1, si, -s, c),
+            Axis::NegZ => rotate_inertia_unit(2, si, -s, c),
+            Axis::Other(a) => si.rotated(&rot_axis_sin_cos(a, s, c)),
         }
+    }
+}
+
+/// `x e_n`.
+#[inline(always)]
+fn unit<T: Scalar>(n: usize, x: T) -> Vec3<T> {
+    let z = T::zero();
+    match n {
+        0 => Vec3::new(x, z, z),
+        1 => Vec3::new(z, x, z),
+        _ => Vec3::new(z, z, x),
+    }
+}
+
+/// `v × (x e_n)`.
+#[inline(always)]
+fn cross_unit<T: Scalar>(n: usize, v: Vec3<T>, x: T) -> Vec3<T> {
+    match n {
+        0 => Vec3::new(T::zero(), v.z * x, -(v.y * x)),
+        1 => Vec3::new(-(v.z * x), T::zero(), v.x * x),
+        _ => Vec3::new(v.y * x, -(v.x * x), T::zero()),
+    }
+}
+
+/// `R v` for the rotation about `e_n` by the angle with sine `s` and cosine `c`.
+#[inline(always)]
+fn rotate_unit<T: Scalar>(n: usize, v: Vec3<T>, s: T, c: T) -> Vec3<T> {
+    match n {
+        0 => Vec3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z),
+        1 => Vec3::new(s * v.z + c * v.x, v.y, c * v.z - s * v.x),
+        _ => Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z),
+    }
+}
+
+/// [`Axis::rotate_inertia`] for the rotation about `e_n`.
+#[inline(always)]
+fn rotate_inertia_unit<T: Scalar>(
+    n: usize,
+    si: &SpatialInertia<T>,
+    s: T,
+    c: T,
+) -> SpatialInertia<T> {
+    let t = si.inertia_origin;
+    let inertia_origin = match n {
+        0 => turn_tensor(t, 0, [1, 2], s, c),
+        1 => turn_tensor(t, 1, [2, 0], s, c),
+        _ => turn_tensor(t, 2, [0, 1], s, c),
+    };
+    SpatialInertia {
+        first_moment: rotate_unit(n, si.first_moment, s, c),
+        inertia_origin,
+        ..*si
     }
 }
 
@@ -294,6 +371,40 @@ mod tests {
                 let reference = SpatialInertia::from_body(&body(), &Transform::from_rotation(r));
                 close(&a.rotate_inertia(&si, s, c), &reference);
                 close(&si.rotated(&r), &reference);
+            }
+        }
+    }
+
+    /// A reversed coordinate axis is classified as such and every operation equals the
+    /// general form about the same vector (`Axis::Other(−e)`), to 1e-15.
+    #[test]
+    fn reversed_axes_equal_the_general_form() {
+        let si = SpatialInertia::from_body(&body(), &Transform::identity());
+        let v = Vec3::new(0.3, -1.1, 0.6);
+        for (e, reversed) in [
+            (Vec3::unit_x(), Axis::NegX),
+            (Vec3::unit_y(), Axis::NegY),
+            (Vec3::unit_z(), Axis::NegZ),
+        ] {
+            let a = Axis::classify(-e);
+            assert_eq!(a, reversed);
+            let general = Axis::Other(-e);
+            assert_eq!(a.vector(), general.vector());
+            assert!((a.add_scaled(v, 0.7) - general.add_scaled(v, 0.7)).norm() < 1e-15);
+            assert!((a.cross_scaled(v, -1.3) - general.cross_scaled(v, -1.3)).norm() < 1e-15);
+            for angle in [0.7, -2.3, 3.1] {
+                let (s, c) = f64::sin_cos(angle);
+                assert!((a.rotate(v, s, c) - general.rotate(v, s, c)).norm() < 1e-15);
+                assert!((a.unrotate(v, s, c) - general.unrotate(v, s, c)).norm() < 1e-15);
+                let (x, y) = (
+                    a.rotate_inertia(&si, s, c),
+                    general.rotate_inertia(&si, s, c),
+                );
+                assert!((x.first_moment - y.first_moment).norm() < 1e-15);
+                for (p, r) in x.inertia_origin.iter().zip(&y.inertia_origin) {
+                    assert!((p - r).abs() < 1e-15, "{x:?} vs {y:?}");
+                }
+                assert_eq!(x.mass, y.mass);
             }
         }
     }

@@ -21,7 +21,8 @@ fn unit(v: [f64; 3]) -> Vec3 {
     }
 }
 
-/// One frame: joint kind (0 revolute, 1 prismatic, 2 fixed; coordinate axes half of the time),
+/// One frame: joint kind (0 revolute, 1 prismatic, 2 fixed; a coordinate axis or its reverse
+/// half of the time),
 /// offset rotation and translation, body mass, mass centre, cuboid sizes and orientation.
 #[derive(Debug, Clone)]
 struct FrameSpec {
@@ -43,7 +44,7 @@ fn frame_spec() -> impl Strategy<Value = FrameSpec> {
     (
         (
             0u8..3,
-            prop::option::of(0usize..3),
+            prop::option::of(0usize..6),
             v3(1.0),
             v3(1.0),
             -3.2..3.2f64,
@@ -87,7 +88,10 @@ fn build(specs: &[FrameSpec], parents: &[Option<f64>]) -> KinematicTree {
         let axis = match s.coordinate_axis {
             Some(0) => Vec3::unit_x(),
             Some(1) => Vec3::unit_y(),
-            Some(_) => Vec3::unit_z(),
+            Some(2) => Vec3::unit_z(),
+            Some(3) => -Vec3::unit_x(),
+            Some(4) => -Vec3::unit_y(),
+            Some(_) => -Vec3::unit_z(),
             None => unit(s.axis),
         };
         // The first frame always moves, so that dof ≥ 1.
