@@ -152,9 +152,10 @@ fn run(cli: &Cli) -> Result<()> {
     }
     csv.push_str(",pump_pressure,pump_power,dig_force,dig_power,seat_ax,seat_ay,seat_az\n");
     let mut p_boom = Vec::with_capacity(samples + 1);
-    let (mut swing_dp_max, mut relief_work) = (0.0_f64, 0.0);
+    let (mut swing_dp_max, mut relief_work, mut slew_max) = (0.0_f64, 0.0, 0.0_f64);
     for (k, &t) in grid.iter().enumerate() {
         let x = sol.state(k).expect("on the grid");
+        slew_max = slew_max.max(x[SLEW] - eq.q[SLEW]);
         sys.rhs(t, x, &mut dx)?;
         let motion = point_motion(
             frame.chain(),
@@ -225,7 +226,8 @@ fn run(cli: &Cli) -> Result<()> {
     );
     let last = sol.final_state();
     println!(
-        "slew turned {:.1}°, boom {:+.1}°, arm {:+.1}°, bucket {:+.1}°",
+        "slew out to {:+.1}° and back to {:+.1}°; at the end boom {:+.1}°, arm {:+.1}°, bucket {:+.1}°",
+        slew_max.to_degrees(),
         (last[SLEW] - eq.q[SLEW]).to_degrees(),
         (last[4] - eq.q[4]).to_degrees(),
         (last[5] - eq.q[5]).to_degrees(),
