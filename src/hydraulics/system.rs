@@ -340,6 +340,7 @@ impl<'a, C: MultibodyChain> HydraulicSystem<'a, C> {
             .has_state()
             .then(|| 2 * self.mech.dof() + 4 * self.circuit.drives.len())
     }
+
     /// The characteristic magnitude $X_m$ of each state component, in its SI unit, for the
     /// error weights of an adaptive stepper: $\mathrm{atol}_m = \mathrm{rtol}\cdot X_m$ with
     /// the steppers' `with_absolute_tolerances` ([`Radau5`](crate::ode::Radau5)'s,
